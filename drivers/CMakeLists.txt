@@ -1,0 +1,7 @@
+add_library(imud_drivers
+  src/device_uri.cpp
+)
+add_library(imud::drivers ALIAS imud_drivers)
+target_include_directories(imud_drivers PUBLIC include)
+target_link_libraries(imud_drivers PUBLIC imud::fusion imud::sim imud::formats PRIVATE spdlog::spdlog)
+imud_target_defaults(imud_drivers)

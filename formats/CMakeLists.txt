@@ -1,0 +1,10 @@
+add_library(imud_formats
+  src/line_reader.cpp
+  src/number_text.cpp
+  src/euroc_csv.cpp
+  src/tum_trajectory.cpp
+)
+add_library(imud::formats ALIAS imud_formats)
+target_include_directories(imud_formats PUBLIC include)
+target_link_libraries(imud_formats PUBLIC imud::fusion)
+imud_target_defaults(imud_formats)

@@ -1,0 +1,63 @@
+#pragma once
+// IMU samples as EuRoC-style CSV, the format of EuRoC and TUM-VI `imu0/data.csv`:
+//   #timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],
+//    a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2][,m_RS_S_x [uT],m_RS_S_y [uT],m_RS_S_z [uT]]
+// Seven columns (gyro + accel) or ten (+ magnetometer in µT). Lines starting with '#' are comments;
+// blank lines are ignored. Columns are fixed by position, as in those datasets.
+
+#include "imud/formats/line_reader.hpp"
+#include "imud/fusion/imu_sample.hpp"
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+namespace imud::formats {
+
+struct CsvReadOptions {
+  /// false: the first malformed line throws FormatError with its line number.
+  /// true: malformed lines are skipped and counted (skipped_lines()).
+  bool skip_bad_lines = false;
+};
+
+class EurocCsvReader {
+ public:
+  explicit EurocCsvReader(const std::string& path, CsvReadOptions options = {});
+  /// Next sample; false at end of file.
+  bool next(fusion::ImuSample& sample);
+  std::size_t skipped_lines() const { return skipped_lines_; }
+  /// The first skipped line's number and reason, for a summary message; empty if none.
+  const std::string& first_skip_reason() const { return first_skip_reason_; }
+  const std::string& path() const { return lines_.path(); }
+
+ private:
+  /// Empty string on success, else why the line is malformed.
+  std::string parse_line(std::string_view line, fusion::ImuSample& sample) const;
+
+  LineReader lines_;
+  CsvReadOptions options_;
+  std::size_t skipped_lines_ = 0;
+  std::string first_skip_reason_;
+};
+
+/// Writes samples; the magnetometer columns are written when `with_mag` (empty fields never: a
+/// sample without a magnetometer reading gets nan there).
+class EurocCsvWriter {
+ public:
+  EurocCsvWriter(const std::string& path, bool with_mag);
+  ~EurocCsvWriter();
+  EurocCsvWriter(const EurocCsvWriter&) = delete;
+  EurocCsvWriter& operator=(const EurocCsvWriter&) = delete;
+
+  void write(const fusion::ImuSample& sample);
+  /// Hands buffered lines to the OS (a crash after this loses nothing written before it).
+  void flush();
+
+ private:
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+  bool with_mag_;
+  std::string buffer_;
+  std::string path_;
+};
+
+}  // namespace imud::formats

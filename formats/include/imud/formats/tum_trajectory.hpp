@@ -1,0 +1,47 @@
+#pragma once
+// Orientation (and pose) trajectories as TUM files, one line per pose, readable by evo:
+//   t x y z qx qy qz qw
+// t in seconds (written with nine decimals, so nanosecond timestamps survive exactly), position in
+// metres, q = q_world_body. Note the file's quaternion order is x y z w: that is the TUM format's, and
+// it is converted here and nowhere else. Lines starting with '#' are comments; "nan" is allowed (the
+// BROAD references use it where markers were lost).
+
+#include "imud/fusion/rotation.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace imud::formats {
+
+struct TumPose {
+  std::int64_t timestamp_ns = 0;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  fusion::Quat q_world_body = fusion::Quat::Identity();
+
+  /// False where the file says nan for any quaternion component.
+  bool has_orientation() const { return q_world_body.coeffs().allFinite(); }
+};
+
+/// Reads a whole TUM file. Throws FormatError with the line number on a malformed line.
+std::vector<TumPose> read_tum_file(const std::string& path);
+
+class TumWriter {
+ public:
+  /// `header` lines (without '#') are written first as comments.
+  explicit TumWriter(const std::string& path, const std::string& header = {});
+  ~TumWriter();
+  TumWriter(const TumWriter&) = delete;
+  TumWriter& operator=(const TumWriter&) = delete;
+
+  void write(const TumPose& pose);
+  void flush();
+
+ private:
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+  std::string buffer_;
+};
+
+}  // namespace imud::formats

@@ -1,0 +1,101 @@
+#include "imud/formats/tum_trajectory.hpp"
+
+#include "imud/formats/format_error.hpp"
+#include "imud/formats/line_reader.hpp"
+#include "imud/formats/number_text.hpp"
+
+#include <cerrno>
+#include <cstring>
+
+namespace imud::formats {
+
+namespace {
+constexpr std::size_t kFlushBytes = 1 << 16;
+
+// Splits on runs of spaces or tabs.
+std::size_t split_whitespace(std::string_view line, std::string_view* fields, std::size_t max) {
+  std::size_t count = 0;
+  std::size_t pos = 0;
+  while (pos < line.size()) {
+    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
+    if (pos >= line.size()) break;
+    const std::size_t start = pos;
+    while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
+    if (count < max) fields[count] = line.substr(start, pos - start);
+    ++count;
+  }
+  return count;
+}
+}  // namespace
+
+std::vector<TumPose> read_tum_file(const std::string& path) {
+  LineReader lines(path);
+  std::vector<TumPose> poses;
+  std::string_view line;
+  while (lines.next(line)) {
+    if (line.empty() || line.front() == '#') continue;
+    std::string_view f[8];
+    const std::size_t n = split_whitespace(line, f, 8);
+    if (n == 0) continue;
+    if (n != 8)
+      throw FormatError(path, lines.line_number(),
+                        "expected 8 fields 't x y z qx qy qz qw', found " + std::to_string(n));
+    TumPose pose;
+    const auto t = parse_seconds_to_ns(f[0]);
+    if (!t) throw FormatError(path, lines.line_number(), "time is not a number: '" + std::string(f[0]) + "'");
+    pose.timestamp_ns = *t;
+    double v[7];
+    for (int k = 0; k < 7; ++k) {
+      const auto d = parse_double(f[k + 1]);
+      if (!d)
+        throw FormatError(path, lines.line_number(),
+                          "field " + std::to_string(k + 2) + " is not a number: '" + std::string(f[k + 1]) + "'");
+      v[k] = *d;
+    }
+    pose.position_m = {v[0], v[1], v[2]};
+    pose.q_world_body = fusion::Quat(v[6], v[3], v[4], v[5]);  // file order x y z w
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+TumWriter::TumWriter(const std::string& path, const std::string& header)
+    : file_(std::fopen(path.c_str(), "wb"), &std::fclose) {
+  if (!file_) throw FormatError(path, 0, std::string("cannot create: ") + std::strerror(errno));
+  if (!header.empty()) {
+    std::size_t start = 0;
+    while (start <= header.size()) {
+      const std::size_t nl = header.find('\n', start);
+      buffer_ += "# ";
+      buffer_.append(header, start, nl == std::string::npos ? std::string::npos : nl - start);
+      buffer_ += '\n';
+      if (nl == std::string::npos) break;
+      start = nl + 1;
+    }
+  }
+}
+
+TumWriter::~TumWriter() { flush(); }
+
+void TumWriter::write(const TumPose& p) {
+  append_ns_as_seconds(buffer_, p.timestamp_ns);
+  const double values[7] = {p.position_m.x(),   p.position_m.y(),   p.position_m.z(),
+                            p.q_world_body.x(), p.q_world_body.y(), p.q_world_body.z(),
+                            p.q_world_body.w()};
+  for (double v : values) {
+    buffer_ += ' ';
+    append_double(buffer_, v);
+  }
+  buffer_ += '\n';
+  if (buffer_.size() >= kFlushBytes) flush();
+}
+
+void TumWriter::flush() {
+  if (!buffer_.empty()) {
+    std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get());
+    buffer_.clear();
+  }
+  std::fflush(file_.get());
+}
+
+}  // namespace imud::formats

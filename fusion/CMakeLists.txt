@@ -1,0 +1,10 @@
+add_library(imud_fusion
+  src/rotation.cpp
+  src/euler.cpp
+  src/swing_twist.cpp
+  src/orthonormalize.cpp
+)
+add_library(imud::fusion ALIAS imud_fusion)
+target_include_directories(imud_fusion PUBLIC include)
+target_link_libraries(imud_fusion PUBLIC Eigen3::Eigen)
+imud_target_defaults(imud_fusion)

@@ -1,0 +1,31 @@
+#pragma once
+// What a tracker publishes for every accepted sample.
+
+#include "imud/fusion/rotation.hpp"
+
+#include <cstdint>
+#include <optional>
+
+namespace imud::fusion {
+
+/// Status bits, published with every estimate (STYLE.md: bad input shows as state, not as errors).
+enum StatusFlag : std::uint32_t {
+  kStatusInitializing = 1u << 0,         // no initial orientation / bias yet
+  kStatusAtRest = 1u << 1,               // rest detector says the device is still
+  kStatusAccelRejected = 1u << 2,        // accelerometer not used for this update (not ~1 g)
+  kStatusMagDisturbed = 1u << 3,         // magnetometer not used (field norm or dip off)
+  kStatusGap = 1u << 4,                  // a gap in time preceded this sample
+  kStatusSaturated = 1u << 5,            // a measurement at the sensor's range limit
+};
+
+struct Estimate {
+  std::int64_t timestamp_ns = 0;
+  Quat q_world_body = Quat::Identity();        // world ENU unless stated otherwise
+  Vec3 omega_body_rad_s = Vec3::Zero();        // bias-corrected angular rate, body frame
+  Vec3 gyro_bias_rad_s = Vec3::Zero();         // current bias estimate, body frame
+  std::optional<Vec3> accel_m_s2;              // the sample's accelerometer (after remap)
+  std::optional<Vec3> mag_uT;                  // the sample's magnetometer (after remap)
+  std::uint32_t status = 0;                    // StatusFlag bits
+};
+
+}  // namespace imud::fusion

@@ -1,0 +1,14 @@
+# One GoogleTest executable per library; end-to-end tests run the real binaries.
+function(imud_add_test_suite name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
+  imud_target_defaults(${name})
+  target_compile_definitions(${name} PRIVATE
+    IMUD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    IMUD_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(fusion)
+add_subdirectory(formats)
+add_subdirectory(sim)
