@@ -9,6 +9,8 @@ function(imud_add_test_suite name)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 endfunction()
 
-add_subdirectory(fusion)
-add_subdirectory(formats)
-add_subdirectory(sim)
+foreach(suite fusion formats sim)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)  # TEMP while suites are written
+    add_subdirectory(${suite})
+  endif()
+endforeach()

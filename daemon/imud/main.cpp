@@ -1,0 +1,80 @@
+// imud: the daemon. Flags → configuration → run; everything else is in the daemon library.
+
+#include "config.hpp"
+#include "daemon.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <exception>
+
+namespace {
+
+void setup_logging(const std::string& level) {
+  auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  for (const char* name : {"daemon", "client", "device"}) {
+    auto logger = std::make_shared<spdlog::logger>(name, sink);
+    spdlog::register_logger(logger);
+  }
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("imud", sink));
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ [%n] %v");
+  spdlog::set_level(spdlog::level::from_str(level));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"imud: tracks the 3D orientation of IMUs and serves it over gpsd's JSON protocol"};
+  std::string config_file;
+  std::vector<std::string> devices;
+  std::vector<std::string> listen;
+  std::string record_dir;
+  std::string log_level;
+  app.add_option("--config", config_file, "TOML configuration file (flags override it)")->check(CLI::ExistingFile);
+  app.add_option("--device", devices,
+                 "device URI, repeatable: sim:NAME, sim:FILE.toml, replay:FILE.csv[?speed=N|max][&loop=1] "
+                 "(replaces the config's devices; none at all: the built-in simulated IMU)");
+  app.add_option("--listen", listen, "HOST:PORT to serve clients on, repeatable (default 127.0.0.1:2948; port 0: any)");
+  app.add_option("--record", record_dir, "record every device into this directory");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  imud::daemon::DaemonConfig config;
+  try {
+    if (!config_file.empty()) config = imud::daemon::load_config_file(config_file);
+    if (!devices.empty()) {
+      config.devices.clear();
+      for (const auto& uri : devices) config.devices.push_back(imud::daemon::DeviceConfig{uri, {}, {}});
+    }
+    if (config.devices.empty())
+      config.devices.push_back(imud::daemon::DeviceConfig{std::string(imud::daemon::kDefaultDeviceUri), {}, {}});
+    if (!listen.empty()) {
+      config.server.listen.clear();
+      for (const auto& text : listen) {
+        const auto address = imud::daemon::parse_listen_address(text);
+        if (!address) throw imud::daemon::ConfigError("--listen " + text + ": expected HOST:PORT");
+        config.server.listen.push_back(*address);
+      }
+    }
+    if (!record_dir.empty()) config.record_dir = record_dir;
+    if (!log_level.empty()) config.log_level = log_level;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "imud: %s\n", e.what());
+    return 2;
+  }
+
+  setup_logging(config.log_level);
+  try {
+    return imud::daemon::run_daemon(config);
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+}
