@@ -1,4 +1,10 @@
 add_library(imud_sim
+  src/rigid_body.cpp
+  src/integrators.cpp
+  src/imu_model.cpp
+  src/scenario.cpp
+  src/builtin_scenarios.cpp
+  src/simulation.cpp
 )
 add_library(imud::sim ALIAS imud_sim)
 target_include_directories(imud_sim PUBLIC include)

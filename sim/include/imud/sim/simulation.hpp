@@ -1,0 +1,76 @@
+#pragma once
+// Runs a scenario: integrates the rigid body step by step and samples the IMU on it.
+//
+// Sampling: the IMU has its own clock (ImuModel::next_sample_time_ns), independent of the integrator
+// step. After every step, each sample due in (t_prev, t_now] is measured on the body state
+// interpolated at its instant: x, P and L linearly, q by SLERP, ω from the interpolated q and L.
+// When the sample period is a multiple of the step (the built-ins: 200 Hz on 1 ms), sample instants
+// fall on steps and the interpolation returns the integrated state exactly. The specific force uses
+// the net force at the sample instant (forces are known functions of time, not interpolated).
+
+#include "imud/fusion/imu_sample.hpp"
+#include "imud/sim/imu_model.hpp"
+#include "imud/sim/integrators.hpp"
+#include "imud/sim/rigid_body.hpp"
+#include "imud/sim/scenario.hpp"
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <vector>
+
+namespace imud::sim {
+
+class Simulation {
+ public:
+  /// Throws std::invalid_argument when the scenario's body or IMU is invalid.
+  explicit Simulation(Scenario scenario);
+  // The wrench callback captures `this`.
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// One integrator step; the last step of a bounded run is shortened to end exactly at its duration.
+  /// Does nothing once finished().
+  void step();
+  /// A bounded run has reached its duration (never true for an unbounded one).
+  bool finished() const;
+
+  std::int64_t time_ns() const { return t_ns_; }
+  std::int64_t step_count() const { return steps_; }
+  const RigidBodyState& state() const { return state_; }
+  const RigidBody& body() const { return body_; }
+  const Scenario& scenario() const { return scenario_; }
+  Vec3 omega_world_rad_s() const { return body_.omega_world_rad_s(state_); }
+  Vec3 omega_body_rad_s() const { return body_.omega_body_rad_s(state_); }
+
+  /// The next IMU sample taken at or before time_ns(), oldest first; nullopt when none is pending.
+  std::optional<fusion::ImuSample> next_imu_sample();
+  /// Steps until a sample is due and returns it; nullopt when a bounded run ends first.
+  std::optional<fusion::ImuSample> advance_to_next_imu_sample();
+
+  /// Net force and torque about the centre of mass at t in state s (gravity, forces, torques, spring;
+  /// with a pivot the net force is zero).
+  Wrench wrench(std::int64_t t_ns, const RigidBodyState& s) const;
+  /// What a perfect IMU reads at t in state s.
+  TrueImuSignals true_signals(std::int64_t t_ns, const RigidBodyState& s) const;
+
+ private:
+  void anchor_forces_starting_before(std::int64_t t_end_ns);
+  RigidBodyState interpolate(std::int64_t t_ns) const;
+  void sample_due_measurements();
+
+  Scenario scenario_;
+  RigidBody body_;
+  ImuModel imu_;
+  RigidBodyState state_;
+  RigidBodyState prev_state_;
+  std::int64_t t_ns_ = 0;
+  std::int64_t prev_t_ns_ = 0;
+  std::int64_t steps_ = 0;
+  std::vector<std::optional<Vec3>> force_point_body_m_;  // set when each force starts
+  std::int64_t next_sample_ns_ = 0;
+  std::deque<fusion::ImuSample> pending_;
+  WrenchFunction wrench_fn_;
+};
+
+}  // namespace imud::sim
