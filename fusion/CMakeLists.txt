@@ -3,6 +3,14 @@ add_library(imud_fusion
   src/euler.cpp
   src/swing_twist.cpp
   src/orthonormalize.cpp
+  src/integrators.cpp
+  src/axis_remap.cpp
+  src/input_guard.cpp
+  src/rest_detector.cpp
+  src/filter.cpp
+  src/complementary_filter.cpp
+  src/tracker.cpp
+  src/metrics.cpp
 )
 add_library(imud::fusion ALIAS imud_fusion)
 target_include_directories(imud_fusion PUBLIC include)

@@ -1,8 +1,172 @@
-// Placeholder until the 'fuse' subcommand is written.
+// imuctl fuse: runs the tracker (the same code the daemon uses) over an IMU CSV file and writes one
+// estimate per accepted sample as a TUM trajectory, with the input's timestamps.
 #include "commands.hpp"
 
-#include <CLI/CLI.hpp>
+#include "imud/formats/euroc_csv.hpp"
+#include "imud/formats/format_error.hpp"
+#include "imud/formats/number_text.hpp"
+#include "imud/formats/tum_trajectory.hpp"
+#include "imud/fusion/tracker.hpp"
 
-void imud::imuctl::add_fuse_command(CLI::App& app) {
-  app.add_subcommand("fuse", "(not built yet)")->callback([] { exit_code() = 2; });
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace imud::imuctl {
+namespace {
+
+struct FuseOptions {
+  std::string input;
+  std::string output;
+  std::string filter = "complementary";
+  std::string init = "auto";
+  std::string integrator = "coning";
+  std::string remap = "identity";
+  double gap_threshold_s = 0.1;
+  bool skip_bad_lines = false;
+  bool ignore_mag = false;
+  std::optional<double> accel_gain;
+  std::optional<double> mag_gain;
+  std::optional<double> integral_gain;
+};
+
+/// "w,x,y,z" → quaternion (normalized); nullopt when malformed or zero.
+std::optional<fusion::Quat> parse_wxyz(const std::string& text) {
+  std::string_view fields[4];
+  if (formats::split_fields(text, ',', fields, 4) != 4) return std::nullopt;
+  fusion::QuatWxyz wxyz{};
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto v = formats::parse_double(fields[k]);
+    if (!v || !std::isfinite(*v)) return std::nullopt;
+    wxyz[k] = *v;
+  }
+  const fusion::Quat q = fusion::quat_from_wxyz(wxyz);
+  if (!(q.norm() > 1e-9)) return std::nullopt;
+  return q.normalized();
 }
+
+std::shared_ptr<spdlog::logger> logger() {
+  auto l = spdlog::get("imuctl");
+  return l ? l : spdlog::default_logger();
+}
+
+int run_fuse(const FuseOptions& o) {
+  fusion::TrackerConfig config;
+  config.filter = o.filter;
+  const auto integrator = fusion::parse_integrator(o.integrator);
+  if (!integrator) {
+    logger()->error("unknown integrator '{}' (euler, exponential, coning)", o.integrator);
+    return 2;
+  }
+  config.integrator = *integrator;
+  const auto remap = fusion::AxisRemap::parse(o.remap);
+  if (!remap) {
+    logger()->error("bad axis remap '{}': expected e.g. 'x,-z,y' (a proper rotation)", o.remap);
+    return 2;
+  }
+  config.axis_remap = *remap;
+  if (o.init != "auto") {
+    const auto q = parse_wxyz(o.init);
+    if (!q) {
+      logger()->error("bad --init '{}': expected 'auto' or 'w,x,y,z'", o.init);
+      return 2;
+    }
+    config.initial_q_world_body = *q;
+  }
+  config.gap_threshold_s = o.gap_threshold_s;
+  if (o.accel_gain) config.complementary.accel_gain_per_s = *o.accel_gain;
+  if (o.mag_gain) config.complementary.mag_gain_per_s = *o.mag_gain;
+  if (o.integral_gain) config.complementary.integral_gain_per_s2 = *o.integral_gain;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  fusion::Tracker tracker(config);
+  formats::EurocCsvReader reader(o.input, formats::CsvReadOptions{o.skip_bad_lines});
+  formats::TumWriter writer(o.output, "imuctl fuse " + o.input + " --filter " + o.filter +
+                                          "; q = q_world_body, world ENU");
+  fusion::ImuSample sample;
+  formats::TumPose pose;
+  std::uint64_t written = 0;
+  while (reader.next(sample)) {
+    if (o.ignore_mag) sample.mag_uT.reset();
+    const auto estimate = tracker.update(sample);
+    if (!estimate) continue;
+    pose.timestamp_ns = estimate->timestamp_ns;
+    pose.q_world_body = estimate->q_world_body;
+    writer.write(pose);
+    ++written;
+  }
+  writer.flush();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const fusion::TrackerCounters& c = tracker.counters();
+  std::printf("filter %s, integrator %s\n", o.filter.c_str(), o.integrator.c_str());
+  std::printf("samples read %llu, estimates written %llu, dropped %llu (nonfinite gyro %llu, "
+              "duplicate time %llu, backward time %llu)\n",
+              static_cast<unsigned long long>(c.samples_in), static_cast<unsigned long long>(written),
+              static_cast<unsigned long long>(c.dropped()),
+              static_cast<unsigned long long>(c.dropped_nonfinite_gyro),
+              static_cast<unsigned long long>(c.dropped_duplicate_time),
+              static_cast<unsigned long long>(c.dropped_backward_time));
+  std::printf("handled: gaps %llu, accel nonfinite %llu, mag nonfinite %llu, saturated "
+              "gyro/accel/mag %llu/%llu/%llu, accel rejected %llu, mag disturbed %llu, rest %llu\n",
+              static_cast<unsigned long long>(c.gaps), static_cast<unsigned long long>(c.accel_nonfinite),
+              static_cast<unsigned long long>(c.mag_nonfinite),
+              static_cast<unsigned long long>(c.gyro_saturated),
+              static_cast<unsigned long long>(c.accel_saturated),
+              static_cast<unsigned long long>(c.mag_saturated),
+              static_cast<unsigned long long>(c.accel_rejected),
+              static_cast<unsigned long long>(c.mag_disturbed),
+              static_cast<unsigned long long>(c.rest_samples));
+  if (reader.skipped_lines() > 0)
+    std::printf("skipped %zu malformed lines (first: %s)\n", reader.skipped_lines(),
+                reader.first_skip_reason().c_str());
+  std::printf("%.3f s, %.0f samples/s\n", seconds,
+              seconds > 0 ? static_cast<double>(c.samples_in) / seconds : 0.0);
+  return 0;
+}
+
+}  // namespace
+
+void add_fuse_command(CLI::App& app) {
+  auto opts = std::make_shared<FuseOptions>();
+  std::string filters;
+  for (const auto& name : fusion::known_filter_names()) filters += (filters.empty() ? "" : ", ") + name;
+  CLI::App* cmd = app.add_subcommand(
+      "fuse", "run the orientation tracker over an IMU CSV file (EuRoC / TUM-VI imu0/data.csv, "
+              "optional magnetometer columns in uT) and write a TUM trajectory");
+  cmd->add_option("input", opts->input, "IMU CSV file")->required();
+  cmd->add_option("--out,-o", opts->output, "output TUM trajectory file")->required();
+  cmd->add_option("--filter", opts->filter, "filter: " + filters)
+      ->check(CLI::IsMember(fusion::known_filter_names()))
+      ->capture_default_str();
+  cmd->add_option("--init", opts->init,
+                  "initial orientation: 'auto' (from the first accelerometer and magnetometer "
+                  "reading) or 'w,x,y,z'")
+      ->capture_default_str();
+  cmd->add_option("--integrator", opts->integrator, "euler, exponential or coning")->capture_default_str();
+  cmd->add_option("--remap", opts->remap, "body axes from sensor axes, e.g. 'x,-z,y'")->capture_default_str();
+  cmd->add_option("--gap-threshold", opts->gap_threshold_s, "longest step integrated [s]")
+      ->capture_default_str();
+  cmd->add_flag("--skip-bad-lines", opts->skip_bad_lines, "skip and count malformed lines instead of failing");
+  cmd->add_flag("--ignore-mag", opts->ignore_mag, "do not use the magnetometer columns (6D)");
+  cmd->add_option("--accel-gain", opts->accel_gain, "complementary: gravity gain [1/s]");
+  cmd->add_option("--mag-gain", opts->mag_gain, "complementary: heading gain [1/s]");
+  cmd->add_option("--integral-gain", opts->integral_gain, "complementary: integral gain [1/s^2]");
+  cmd->callback([opts] {
+    try {
+      exit_code() = run_fuse(*opts);
+    } catch (const formats::FormatError& e) {
+      logger()->error("{}", e.what());
+      exit_code() = 1;
+    }
+  });
+}
+
+}  // namespace imud::imuctl

@@ -1,0 +1,94 @@
+#pragma once
+// "complementary": Mahony-style PI correction of the integrated gyro.
+//
+// Gravity: the measured specific force direction â (body) is compared with the predicted world up
+// in the body frame, v̂ = R(q)ᵀ ẑ; the error e_g = â × v̂ turns the body toward agreement.
+// Heading: the magnetometer is rotated into the world frame, only its horizontal part is kept, and
+// its angle from magnetic north (+y, ENU) gives an error about world z alone, applied as e_m v̂ in the
+// body, so the magnetometer can never tilt roll and pitch.
+// Correction: ω = ω_gyro + k_P (e_g + e_m) + b_I with b_I' = k_I (e_g + e_m) (clamped), i.e. the
+// integral term is a slowly adapting bias correction; the tracker reports it within gyro_bias.
+// Rejection: an accelerometer whose norm is off 1 g by more than the tolerance is not used (kinetic
+// acceleration, tapping); a magnetometer whose norm or dip angle is off the reference is not used
+// (the reference is the field seen during the start-up phase). A field that stays "disturbed" for
+// mag_reacquire_s becomes the new reference (the disturbance is the environment now).
+// Start-up: for startup_s after initialize() or a gap the proportional gains are multiplied by
+// startup_gain_factor and the integral is frozen, so an imperfect initial orientation converges fast.
+
+#include "imud/fusion/filter.hpp"
+#include "imud/fusion/integrators.hpp"
+
+#include <optional>
+
+namespace imud::fusion {
+
+struct ComplementaryParams {
+  /// Gravity proportional gain k_P [1/s]: the inverse time constant of tilt correction.
+  /// Default 0.5 (τ = 2 s); range ≥ 0.
+  double accel_gain_per_s = 0.5;
+  /// Heading proportional gain [1/s]; default 0.1 (τ = 10 s); range ≥ 0.
+  double mag_gain_per_s = 0.1;
+  /// Integral gain k_I [1/s²] (bias correction); off by default; range ≥ 0.
+  std::optional<double> integral_gain_per_s2;
+  /// Clamp of the integral term per axis [rad/s]; default 0.035 (2°/s).
+  double integral_limit_rad_s = 0.035;
+  /// Accelerometer used only when | ‖a‖ − g | ≤ this [m/s²]; default 1.0; nullopt: always used.
+  std::optional<double> accel_rejection_m_s2 = 1.0;
+  /// Magnetometer used only when | ‖m‖ − reference | ≤ this [µT]; default 8; nullopt: no check.
+  std::optional<double> mag_norm_tolerance_uT = 8.0;
+  /// …and | dip − reference dip | ≤ this [rad]; default 0.15 (8.6°); nullopt: no check.
+  std::optional<double> mag_dip_tolerance_rad = 0.15;
+  /// A field rejected this long [s] becomes the new reference; default 20; nullopt: never.
+  std::optional<double> mag_reacquire_s = 20.0;
+  /// Start-up phase [s] after initialize() and after a gap; default 1.5; range ≥ 0.
+  double startup_s = 1.5;
+  /// Gain factor during start-up; default 10; range ≥ 1.
+  double startup_gain_factor = 10.0;
+  /// Strapdown method for the propagation.
+  IntegratorKind integrator = IntegratorKind::coning;
+};
+
+/// The complete state, inspectable and restorable (tests, checkpoints).
+struct ComplementaryState {
+  Quat q_world_body = Quat::Identity();
+  Vec3 integral_rad_s = Vec3::Zero();    // b_I, added to the rate
+  double time_since_start_s = 0.0;       // since initialize() or the last gap
+  bool has_mag_reference = false;
+  double mag_reference_norm_uT = 0.0;
+  double mag_reference_dip_rad = 0.0;    // angle below the horizontal, positive down (north hemisphere)
+  double mag_startup_weight = 0.0;       // samples averaged into the reference so far
+  double mag_rejected_s = 0.0;           // how long the field has been rejected in a row
+};
+
+class ComplementaryFilter final : public OrientationFilter {
+ public:
+  explicit ComplementaryFilter(const ComplementaryParams& params = {});
+
+  std::string_view name() const override { return "complementary"; }
+  void initialize(const Quat& q_world_body) override;
+  void update(const FilterStep& step) override;
+  const Quat& q_world_body() const override { return state_.q_world_body; }
+  void restart_after_gap() override;
+  Vec3 filter_bias_rad_s() const override { return -state_.integral_rad_s; }
+  std::uint32_t status() const override { return status_; }
+
+  const ComplementaryParams& params() const { return params_; }
+  const ComplementaryState& state() const { return state_; }
+  void set_state(const ComplementaryState& state) { state_ = state; }
+
+ private:
+  /// Heading error about world z [rad-ish: sin of the angle], 0 when the field is not used.
+  double heading_error(const Vec3& mag_body_uT, const Vec3& up_body, bool in_startup);
+
+  ComplementaryParams params_;
+  // Derived once from params_.
+  double accel_norm_low2_ = 0.0;
+  double accel_norm_high2_ = 0.0;
+  double integral_gain_per_s2_ = 0.0;
+
+  ComplementaryState state_;
+  Integrator integrator_;
+  std::uint32_t status_ = 0;
+};
+
+}  // namespace imud::fusion

@@ -1,0 +1,48 @@
+#pragma once
+// The interface every orientation filter implements, so the tracker (and the flagship filter that
+// follows) can swap them by name. The tracker does the stages before the filter (axis remap, input
+// rules, rest detection, rest bias removal); a filter propagates and corrects q_world_body.
+
+#include "imud/fusion/rotation.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+namespace imud::fusion {
+
+/// One step of filter input, in the body frame, bias from rest already removed.
+struct FilterStep {
+  double dt_s = 0.0;                  // interval ending at this sample; 0: nothing to propagate
+  Vec3 omega_body_rad_s = Vec3::Zero();
+  const Vec3* accel_m_s2 = nullptr;   // nullptr when absent or unusable for this sample
+  const Vec3* mag_uT = nullptr;       // nullptr when absent or unusable for this sample
+  bool at_rest = false;
+};
+
+class OrientationFilter {
+ public:
+  virtual ~OrientationFilter() = default;
+
+  virtual std::string_view name() const = 0;
+  /// Sets the orientation and starts over (start-up phase, references, integrator history).
+  virtual void initialize(const Quat& q_world_body) = 0;
+  virtual void update(const FilterStep& step) = 0;
+  virtual const Quat& q_world_body() const = 0;
+  /// After a gap: the orientation is kept, history that no longer applies is dropped.
+  virtual void restart_after_gap() = 0;
+  /// Gyro bias the filter estimates itself, on top of the rest estimate [rad/s, body].
+  virtual Vec3 filter_bias_rad_s() const { return Vec3::Zero(); }
+  /// kStatusAccelRejected / kStatusMagDisturbed / kStatusInitializing bits of the last update.
+  virtual std::uint32_t status() const { return 0; }
+};
+
+/// Orientation whose body up axis is along the measured specific force (at rest it points up) and
+/// whose heading is zero: the shortest rotation taking that axis to world z. Identity for a zero
+/// vector.
+Quat orientation_from_gravity(const Vec3& accel_body_m_s2);
+/// Tilt from the accelerometer, heading from the magnetometer's horizontal part: magnetic north
+/// along world +y (ENU). Falls back to orientation_from_gravity when the field is (nearly) vertical.
+Quat orientation_from_gravity_and_field(const Vec3& accel_body_m_s2, const Vec3& mag_body_uT);
+
+}  // namespace imud::fusion

@@ -1,0 +1,59 @@
+#pragma once
+// Strapdown integration of q̇ = ½ q ⊗ [0, ω_body] over one sample interval, for body-frame rates.
+//
+// Three methods, all normalizing q after every step:
+//   euler        q + ½ dt q ⊗ [0, ω]: the lecture's explicit Euler; first order (the quiz needs it).
+//   exponential  q ⊗ exp(ω dt): exact if ω is constant over the step; first order in general, since
+//                one rate stands for the whole step.
+//   coning       (default) uses the rates at both ends of the step, ω0 at its start and ω1 at its end,
+//                as a linear rate profile: rotation vector φ = ½(ω0 + ω1) dt + (dt²/12) ω0 × ω1 (the
+//                trapezoid plus the coning term of the Bortz equation), then q ⊗ exp(φ). Third order
+//                locally on smooth motion; errors of order dt² over a fixed time.
+// The one-rate methods use the rate of the sample that ends the step (the newest measurement), as
+// causal filters do.
+
+#include "imud/fusion/rotation.hpp"
+
+#include <array>
+#include <optional>
+#include <string_view>
+
+namespace imud::fusion {
+
+enum class IntegratorKind { euler, exponential, coning };
+
+/// "euler", "exponential", "coning"; nullopt for anything else.
+std::optional<IntegratorKind> parse_integrator(std::string_view name);
+std::string_view integrator_name(IntegratorKind kind);
+std::array<std::string_view, 3> integrator_names();
+
+/// exp([0, v/2]) for a rotation vector v (rad), as a unit quaternion. Uses a series with no
+/// trigonometry for ‖v‖ < 0.1 rad (exact to double rounding there), sin/cos above.
+Quat exp_rotation_vector_fast(const Vec3& rotvec_rad);
+
+/// One step of each method; dt_s ≥ 0. Every result is normalized.
+Quat integrate_euler(const Quat& q_world_body, const Vec3& omega_body_rad_s, double dt_s);
+Quat integrate_exponential(const Quat& q_world_body, const Vec3& omega_body_rad_s, double dt_s);
+Quat integrate_coning(const Quat& q_world_body, const Vec3& omega_start_body_rad_s,
+                      const Vec3& omega_end_body_rad_s, double dt_s);
+
+/// A chosen method with the one piece of history the coning method needs (the previous rate).
+class Integrator {
+ public:
+  explicit Integrator(IntegratorKind kind = IntegratorKind::coning) : kind_(kind) {}
+
+  IntegratorKind kind() const { return kind_; }
+  /// Advances q by dt_s with the rate measured at the end of the step. Without a previous rate (the
+  /// first step, or after reset()) the coning method falls back to the exponential map.
+  Quat step(const Quat& q_world_body, const Vec3& omega_body_rad_s, double dt_s);
+  /// Remembers a rate without integrating (the first sample, or the sample after a gap).
+  void set_previous_rate(const Vec3& omega_body_rad_s) { previous_omega_body_rad_s_ = omega_body_rad_s; }
+  /// Forgets the previous rate (across a gap it no longer describes the step's start).
+  void reset() { previous_omega_body_rad_s_.reset(); }
+
+ private:
+  IntegratorKind kind_;
+  std::optional<Vec3> previous_omega_body_rad_s_;
+};
+
+}  // namespace imud::fusion

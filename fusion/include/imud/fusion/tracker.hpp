@@ -1,0 +1,85 @@
+#pragma once
+// One tracker per device: samples in, orientation estimates out.
+//
+// Stages, in order (STYLE.md: small pieces, each tested alone):
+//   axis remap (mounting) → input rules (InputGuard: NaN, time order, gaps, saturation)
+//   → rest detection and rest bias (RestDetector, GyroBiasEstimator) → bias removal
+//   → filter (integration and correction, chosen by name).
+// Initial orientation: TrackerConfig::initial_q_world_body when given, else from the first accepted
+// sample's accelerometer (tilt) and magnetometer (heading, magnetic north = +y); identity when that
+// sample has neither. kStatusInitializing is set for the first startup_s seconds (long enough for a
+// start-up rest to yield a bias) and while the filter is in its own start-up phase.
+
+#include "imud/fusion/axis_remap.hpp"
+#include "imud/fusion/complementary_filter.hpp"
+#include "imud/fusion/estimate.hpp"
+#include "imud/fusion/filter.hpp"
+#include "imud/fusion/gyro_bias.hpp"
+#include "imud/fusion/imu_sample.hpp"
+#include "imud/fusion/input_guard.hpp"
+#include "imud/fusion/integrators.hpp"
+#include "imud/fusion/rest_detector.hpp"
+#include "imud/fusion/tracker_counters.hpp"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace imud::fusion {
+
+struct TrackerConfig {
+  /// One of known_filter_names(): "gyro" or "complementary" (default).
+  std::string filter = "complementary";
+  /// Parameters of the complementary filter (its integrator is taken from `integrator` below).
+  ComplementaryParams complementary;
+  /// Strapdown method of every filter; default coning (see integrators.hpp).
+  IntegratorKind integrator = IntegratorKind::coning;
+  /// Mounting: body axes from sensor axes (see axis_remap.hpp); default identity.
+  AxisRemap axis_remap;
+  /// Given initial orientation; nullopt: from the first accelerometer (and magnetometer) reading.
+  std::optional<Quat> initial_q_world_body;
+  /// A step longer than this is a gap and is not integrated [s]; default 0.1; range > 0.
+  double gap_threshold_s = 0.1;
+  /// Sensor ranges for saturation (see input_guard.hpp); off by default.
+  std::optional<double> gyro_range_rad_s;
+  std::optional<double> accel_range_m_s2;
+  std::optional<double> mag_range_uT;
+  RestDetectorParams rest;
+  GyroBiasParams gyro_bias;
+  /// kStatusInitializing lasts at least this long after the first sample [s]; default 1.5.
+  double startup_s = 1.5;
+};
+
+/// The filters make_filter() knows, the default first.
+std::vector<std::string> known_filter_names();
+/// nullptr for an unknown name.
+std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config);
+
+class Tracker {
+ public:
+  /// Throws std::invalid_argument for an unknown filter name or a non-positive gap threshold.
+  explicit Tracker(const TrackerConfig& config);
+
+  /// nullopt when the sample is dropped (counters() says why); otherwise the estimate at its time.
+  std::optional<Estimate> update(const ImuSample& sample);
+
+  const TrackerCounters& counters() const { return counters_; }
+  const TrackerConfig& config() const { return config_; }
+  const OrientationFilter& filter() const { return *filter_; }
+  bool initialized() const { return initialized_; }
+
+ private:
+  TrackerConfig config_;
+  std::unique_ptr<OrientationFilter> filter_;
+  InputGuard guard_;
+  RestDetector rest_;
+  GyroBiasEstimator bias_;
+  TrackerCounters counters_;
+  bool initialized_ = false;
+  bool remap_identity_ = true;
+  std::int64_t first_timestamp_ns_ = 0;
+  std::int64_t startup_ns_ = 0;
+};
+
+}  // namespace imud::fusion

@@ -1,0 +1,129 @@
+#include "imud/fusion/complementary_filter.hpp"
+
+#include "imud/fusion/estimate.hpp"
+#include "imud/fusion/imu_sample.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace imud::fusion {
+
+ComplementaryFilter::ComplementaryFilter(const ComplementaryParams& params)
+    : params_(params), integrator_(params.integrator) {
+  if (params_.accel_rejection_m_s2) {
+    const double lo = std::max(0.0, kStandardGravity_m_s2 - *params_.accel_rejection_m_s2);
+    const double hi = kStandardGravity_m_s2 + *params_.accel_rejection_m_s2;
+    accel_norm_low2_ = lo * lo;
+    accel_norm_high2_ = hi * hi;
+  } else {
+    accel_norm_low2_ = 0.0;
+    accel_norm_high2_ = std::numeric_limits<double>::infinity();
+  }
+  integral_gain_per_s2_ = params_.integral_gain_per_s2.value_or(0.0);
+}
+
+void ComplementaryFilter::initialize(const Quat& q_world_body) {
+  state_ = ComplementaryState{};
+  state_.q_world_body = q_world_body.normalized();
+  integrator_.reset();
+}
+
+void ComplementaryFilter::restart_after_gap() {
+  state_.time_since_start_s = 0.0;
+  integrator_.reset();
+}
+
+double ComplementaryFilter::heading_error(const Vec3& mag_body, const Vec3& up_body, bool in_startup) {
+  const double norm = mag_body.norm();
+  if (!(norm > 0.0)) return 0.0;
+  const double dip = std::asin(std::clamp(-mag_body.dot(up_body) / norm, -1.0, 1.0));
+  ComplementaryState& s = state_;
+  if (in_startup || !s.has_mag_reference) {
+    // The reference is the mean field of the start-up phase.
+    s.mag_startup_weight += 1.0;
+    const double w = 1.0 / s.mag_startup_weight;
+    s.mag_reference_norm_uT += w * (norm - s.mag_reference_norm_uT);
+    s.mag_reference_dip_rad += w * (dip - s.mag_reference_dip_rad);
+    s.has_mag_reference = true;
+  } else {
+    const bool norm_bad = params_.mag_norm_tolerance_uT &&
+                          std::abs(norm - s.mag_reference_norm_uT) > *params_.mag_norm_tolerance_uT;
+    const bool dip_bad = params_.mag_dip_tolerance_rad &&
+                         std::abs(dip - s.mag_reference_dip_rad) > *params_.mag_dip_tolerance_rad;
+    if (norm_bad || dip_bad) {
+      status_ |= kStatusMagDisturbed;
+      return 0.0;
+    }
+  }
+  // Field in the world frame; only its horizontal part matters for heading.
+  const Vec3 m_world = s.q_world_body * mag_body;
+  const double horizontal = std::hypot(m_world.x(), m_world.y());
+  if (!(horizontal > 1e-3 * norm)) return 0.0;
+  // sin of the angle from north (+y) to the field, positive when the field points east of north;
+  // turning about +z by that much brings it back to north.
+  return m_world.x() / horizontal;
+}
+
+void ComplementaryFilter::update(const FilterStep& step) {
+  status_ = 0;
+  ComplementaryState& s = state_;
+  const bool in_startup = s.time_since_start_s < params_.startup_s;
+  const double gain_factor = in_startup ? params_.startup_gain_factor : 1.0;
+  const Quat& q = s.q_world_body;
+  // Predicted world up in the body frame: third row of R(q).
+  const Vec3 up_body(2.0 * (q.x() * q.z() - q.w() * q.y()), 2.0 * (q.y() * q.z() + q.w() * q.x()),
+                     1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()));
+
+  Vec3 error_accel = Vec3::Zero();
+  bool accel_used = false;
+  if (step.accel_m_s2) {
+    const Vec3& a = *step.accel_m_s2;
+    const double n2 = a.squaredNorm();
+    if (n2 >= accel_norm_low2_ && n2 <= accel_norm_high2_ && n2 > 0.0) {
+      error_accel = (a / std::sqrt(n2)).cross(up_body);
+      accel_used = true;
+    } else {
+      status_ |= kStatusAccelRejected;
+    }
+  } else {
+    status_ |= kStatusAccelRejected;
+  }
+
+  double error_heading = 0.0;
+  if (step.mag_uT) {
+    error_heading = heading_error(*step.mag_uT, up_body, in_startup);
+    if (status_ & kStatusMagDisturbed) {
+      s.mag_rejected_s += step.dt_s;
+      if (params_.mag_reacquire_s && s.mag_rejected_s >= *params_.mag_reacquire_s) {
+        s.has_mag_reference = false;  // the next reading becomes the reference
+        s.mag_startup_weight = 0.0;
+        s.mag_rejected_s = 0.0;
+      }
+    } else {
+      s.mag_rejected_s = 0.0;
+    }
+  }
+
+  Vec3 correction = gain_factor * params_.accel_gain_per_s * error_accel;
+  if (error_heading != 0.0)
+    correction += (gain_factor * params_.mag_gain_per_s * error_heading) * up_body;
+
+  if (!in_startup && integral_gain_per_s2_ > 0.0 && step.dt_s > 0.0 && accel_used) {
+    const Vec3 error_total = error_accel + error_heading * up_body;
+    s.integral_rad_s = (s.integral_rad_s + integral_gain_per_s2_ * step.dt_s * error_total)
+                           .cwiseMax(-params_.integral_limit_rad_s)
+                           .cwiseMin(params_.integral_limit_rad_s);
+  }
+
+  const Vec3 omega = step.omega_body_rad_s + s.integral_rad_s + correction;
+  if (step.dt_s > 0.0) {
+    s.q_world_body = integrator_.step(s.q_world_body, omega, step.dt_s);
+    s.time_since_start_s += step.dt_s;
+  } else {
+    integrator_.set_previous_rate(omega);
+  }
+  if (in_startup) status_ |= kStatusInitializing;
+}
+
+}  // namespace imud::fusion

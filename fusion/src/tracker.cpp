@@ -1,0 +1,117 @@
+#include "imud/fusion/tracker.hpp"
+
+#include "imud/fusion/gyro_filter.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace imud::fusion {
+
+std::vector<std::string> known_filter_names() { return {"complementary", "gyro"}; }
+
+std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config) {
+  if (config.filter == "gyro") return std::make_unique<GyroFilter>(config.integrator);
+  if (config.filter == "complementary") {
+    ComplementaryParams p = config.complementary;
+    p.integrator = config.integrator;
+    return std::make_unique<ComplementaryFilter>(p);
+  }
+  return nullptr;
+}
+
+namespace {
+InputGuardParams guard_params(const TrackerConfig& c) {
+  if (!(c.gap_threshold_s > 0.0)) throw std::invalid_argument("gap threshold must be positive");
+  InputGuardParams p;
+  p.gap_threshold_s = c.gap_threshold_s;
+  p.gyro_range_rad_s = c.gyro_range_rad_s;
+  p.accel_range_m_s2 = c.accel_range_m_s2;
+  p.mag_range_uT = c.mag_range_uT;
+  return p;
+}
+}  // namespace
+
+Tracker::Tracker(const TrackerConfig& config)
+    : config_(config),
+      filter_(make_filter(config)),
+      guard_(guard_params(config)),
+      rest_(config.rest),
+      bias_(config.gyro_bias),
+      remap_identity_(config.axis_remap.is_identity()),
+      startup_ns_(std::llround(config.startup_s * 1e9)) {
+  if (!filter_) throw std::invalid_argument("unknown filter '" + config.filter + "'");
+}
+
+std::optional<Estimate> Tracker::update(const ImuSample& raw) {
+  ++counters_.samples_in;
+  ImuSample s = raw;
+  if (!remap_identity_) {
+    const AxisRemap& r = config_.axis_remap;
+    s.gyro_rad_s = r.apply(s.gyro_rad_s);
+    if (s.accel_m_s2) s.accel_m_s2 = r.apply(*s.accel_m_s2);
+    if (s.mag_uT) s.mag_uT = r.apply(*s.mag_uT);
+  }
+
+  const GuardVerdict v = guard_.check(s, counters_);
+  if (!v.accepted) return std::nullopt;
+  ++counters_.samples_accepted;
+  const Vec3* accel = v.accel_usable ? &*s.accel_m_s2 : nullptr;
+  const Vec3* mag = v.mag_usable ? &*s.mag_uT : nullptr;
+
+  std::uint32_t status = 0;
+  if (!initialized_) {
+    Quat q0 = Quat::Identity();
+    if (config_.initial_q_world_body)
+      q0 = normalized_or_identity(*config_.initial_q_world_body);
+    else if (accel && mag)
+      q0 = orientation_from_gravity_and_field(*accel, *mag);
+    else if (accel)
+      q0 = orientation_from_gravity(*accel);
+    filter_->initialize(q0);
+    initialized_ = true;
+    first_timestamp_ns_ = s.timestamp_ns;
+  }
+  if (v.gap) {
+    status |= kStatusGap;
+    rest_.reset();
+    filter_->restart_after_gap();
+  }
+  if (v.any_saturated) status |= kStatusSaturated;
+
+  // Rest detection and bias run on the gyro as measured; a saturated gyro is never rest.
+  const bool at_rest = rest_.update(s.gyro_rad_s, accel, v.dt_s) && !v.gyro_saturated;
+  if (at_rest) {
+    bias_.update_at_rest(s.gyro_rad_s, v.dt_s);
+    ++counters_.rest_samples;
+    status |= kStatusAtRest;
+  }
+
+  FilterStep step;
+  step.dt_s = v.dt_s;
+  step.omega_body_rad_s = s.gyro_rad_s - bias_.bias_rad_s();
+  step.accel_m_s2 = accel;
+  step.mag_uT = mag;
+  step.at_rest = at_rest;
+  filter_->update(step);
+
+  const std::uint32_t filter_status = filter_->status();
+  if (accel && (filter_status & kStatusAccelRejected)) ++counters_.accel_rejected;
+  if (!accel && s.accel_m_s2) status |= kStatusAccelRejected;  // present but unusable
+  if (mag && (filter_status & kStatusMagDisturbed)) ++counters_.mag_disturbed;
+  if (!mag && s.mag_uT) status |= kStatusMagDisturbed;
+  status |= filter_status;
+  if (!accel && !s.accel_m_s2) status &= ~static_cast<std::uint32_t>(kStatusAccelRejected);
+  if (s.timestamp_ns - first_timestamp_ns_ < startup_ns_) status |= kStatusInitializing;
+
+  Estimate e;
+  e.timestamp_ns = s.timestamp_ns;
+  e.q_world_body = normalized_or_identity(filter_->q_world_body());
+  e.gyro_bias_rad_s = bias_.bias_rad_s() + filter_->filter_bias_rad_s();
+  e.omega_body_rad_s = s.gyro_rad_s - e.gyro_bias_rad_s;
+  if (accel) e.accel_m_s2 = *accel;
+  if (mag) e.mag_uT = *mag;
+  e.status = status;
+  return e;
+}
+
+}  // namespace imud::fusion
