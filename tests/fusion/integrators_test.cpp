@@ -1,0 +1,152 @@
+// Integrators against closed-form motion: a constant rate about a fixed axis, and a motion about
+// changing axes whose body rate is derived analytically (analytic_motion.hpp).
+#include "analytic_motion.hpp"
+
+#include "imud/fusion/integrators.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace imud::fusion {
+namespace {
+using testing::angle_deg;
+using testing::TwoAxisMotion;
+
+constexpr double kPi = std::numbers::pi;
+
+TEST(IntegratorNames, ParseAndName) {
+  for (auto name : integrator_names()) {
+    const auto kind = parse_integrator(name);
+    ASSERT_TRUE(kind.has_value()) << name;
+    EXPECT_EQ(integrator_name(*kind), name);
+  }
+  EXPECT_FALSE(parse_integrator("rk4").has_value());
+  EXPECT_EQ(Integrator().kind(), IntegratorKind::coning);
+}
+
+TEST(ExpRotationVectorFast, MatchesAxisAngleAcrossTheSeriesBoundary) {
+  const Vec3 axis = Vec3(0.3, -0.5, 0.8).normalized();
+  for (double angle : {0.0, 1e-9, 1e-4, 0.05, 0.0999, 0.1, 0.1001, 0.5, 2.0, kPi}) {
+    const Quat q = exp_rotation_vector_fast(angle * axis);
+    const Quat expected(std::cos(angle / 2), std::sin(angle / 2) * axis.x(), std::sin(angle / 2) * axis.y(),
+                        std::sin(angle / 2) * axis.z());
+    EXPECT_NEAR((q.coeffs() - expected.coeffs()).norm(), 0.0, 2e-16) << angle;
+  }
+}
+
+// Constant rate about a fixed axis: the exact answer after t is a rotation by |ω| t about ω.
+TEST(Integrators, ConstantRateFixedAxisExactForExponentialAndConing) {
+  const Vec3 omega(0.7, -1.9, 3.1);  // |ω| ≈ 3.7 rad/s
+  const double dt = 1.0 / 400.0;
+  const int steps = 8000;  // 20 s
+  for (IntegratorKind kind : {IntegratorKind::exponential, IntegratorKind::coning}) {
+    Integrator integrator(kind);
+    Quat q = Quat::Identity();
+    for (int k = 0; k < steps; ++k) q = integrator.step(q, omega, dt);
+    const double t = steps * dt;
+    const Quat expected(Eigen::AngleAxisd(omega.norm() * t, omega.normalized()));
+    EXPECT_LT(angle_deg(q, expected), 1e-8) << integrator_name(kind);
+    EXPECT_NEAR(q.norm(), 1.0, 1e-15);
+  }
+}
+
+// Euler plus normalization turns q by 2 atan(|ω| dt / 2) per step instead of |ω| dt (q ⊗ [1, ω dt/2]
+// normalized is exactly that rotation about ω), so its error on this motion is known in closed form.
+TEST(Integrators, EulerOnConstantRateFollowsItsClosedForm) {
+  const Vec3 omega(0.7, -1.9, 3.1);
+  const double dt = 1.0 / 400.0;
+  const int steps = 8000;
+  Quat q = Quat::Identity();
+  for (int k = 0; k < steps; ++k) q = integrate_euler(q, omega, dt);
+  const double angle = steps * 2.0 * std::atan(omega.norm() * dt / 2.0);
+  const Quat expected(Eigen::AngleAxisd(angle, omega.normalized()));
+  EXPECT_LT(angle_deg(q, expected), 1e-8);
+  EXPECT_NEAR(q.norm(), 1.0, 1e-15);
+}
+
+struct RunResult {
+  double worst_error_deg = 0.0;
+  double max_rate_rad_s = 0.0;
+};
+
+// Samples the motion at t_k = k / rate_hz (noise free) and integrates from the exact q(0).
+RunResult run_two_axis(IntegratorKind kind, double rate_hz, double duration_s) {
+  const TwoAxisMotion motion;
+  Integrator integrator(kind);
+  Quat q = motion.q_world_body(0.0);
+  integrator.set_previous_rate(motion.omega_body_rad_s(0.0));
+  RunResult r;
+  const int steps = static_cast<int>(std::lround(duration_s * rate_hz));
+  const double dt = 1.0 / rate_hz;
+  for (int k = 1; k <= steps; ++k) {
+    const double t = k * dt;
+    const Vec3 w = motion.omega_body_rad_s(t);
+    r.max_rate_rad_s = std::max(r.max_rate_rad_s, w.norm());
+    q = integrator.step(q, w, dt);
+    r.worst_error_deg = std::max(r.worst_error_deg, angle_deg(q, motion.q_world_body(t)));
+  }
+  return r;
+}
+
+TEST(TwoAxisMotion, BodyRateMatchesNumericalDerivative) {
+  // Independent check of the closed-form rate: 2 vec(q* ⊗ q̇) with q̇ from central differences.
+  const TwoAxisMotion m;
+  for (double t : {0.0, 0.37, 1.9, 7.3, 15.2}) {
+    const double h = 1e-6;
+    const Quat qd((m.q_world_body(t + h).coeffs() - m.q_world_body(t - h).coeffs()) / (2 * h));
+    const Vec3 w = 2.0 * (m.q_world_body(t).conjugate() * qd).vec();
+    EXPECT_LT((w - m.omega_body_rad_s(t)).norm(), 1e-8) << t;
+  }
+}
+
+TEST(Integrators, TwoAxisMotionAt400HzFor20s) {
+  const RunResult euler = run_two_axis(IntegratorKind::euler, 400.0, 20.0);
+  const RunResult expo = run_two_axis(IntegratorKind::exponential, 400.0, 20.0);
+  const RunResult coning = run_two_axis(IntegratorKind::coning, 400.0, 20.0);
+  std::printf("two-axis motion, 400 Hz, 20 s, max rate %.2f rad/s: worst error euler %.6f deg, "
+              "exponential %.6f deg, coning (default) %.6f deg, euler/coning %.0f\n",
+              coning.max_rate_rad_s, euler.worst_error_deg, expo.worst_error_deg,
+              coning.worst_error_deg, euler.worst_error_deg / coning.worst_error_deg);
+  ::testing::Test::RecordProperty("euler_worst_deg", std::to_string(euler.worst_error_deg));
+  ::testing::Test::RecordProperty("coning_worst_deg", std::to_string(coning.worst_error_deg));
+  EXPECT_GT(coning.max_rate_rad_s, 4.5);
+  EXPECT_LE(coning.worst_error_deg, 0.01);
+  EXPECT_GE(euler.worst_error_deg, 50.0 * coning.worst_error_deg);
+  EXPECT_LT(coning.worst_error_deg, expo.worst_error_deg);
+}
+
+// Halving the step: the one-rate methods are first order (error halves), coning at least second
+// order (error drops by about four or more).
+TEST(Integrators, ConvergenceOrder) {
+  const double e1 = run_two_axis(IntegratorKind::exponential, 200.0, 10.0).worst_error_deg;
+  const double e2 = run_two_axis(IntegratorKind::exponential, 400.0, 10.0).worst_error_deg;
+  EXPECT_NEAR(e1 / e2, 2.0, 0.4);
+  const double c1 = run_two_axis(IntegratorKind::coning, 200.0, 10.0).worst_error_deg;
+  const double c2 = run_two_axis(IntegratorKind::coning, 400.0, 10.0).worst_error_deg;
+  EXPECT_GT(c1 / c2, 3.5);
+}
+
+TEST(Integrators, StaysUnitAndFiniteOnAbsurdRates) {
+  for (IntegratorKind kind : {IntegratorKind::euler, IntegratorKind::exponential, IntegratorKind::coning}) {
+    Integrator integrator(kind);
+    Quat q = Quat::Identity();
+    for (double w : {1e3, 1e8, 1e200, 1e308}) {
+      q = integrator.step(q, Vec3(w, -w, w), 0.01);
+      ASSERT_TRUE(q.coeffs().allFinite()) << integrator_name(kind) << " " << w;
+      EXPECT_NEAR(q.norm(), 1.0, 1e-12);
+    }
+  }
+}
+
+TEST(Integrators, ZeroStepAndZeroRateKeepOrientation) {
+  const Quat q0(Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized()));
+  Integrator integrator;
+  EXPECT_LT(angle_deg(integrator.step(q0, Vec3::Zero(), 0.01), q0), 1e-12);
+  EXPECT_LT(angle_deg(integrator.step(q0, Vec3(1, 2, 3), 0.0), q0), 1e-12);
+}
+
+}  // namespace
+}  // namespace imud::fusion
