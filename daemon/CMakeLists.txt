@@ -1,14 +1,38 @@
+# The daemon's internals as a library, so the tests link the same code the binary runs.
+add_library(imud_daemon_core
+  lib/gpsd_protocol.cpp
+  lib/report.cpp
+  lib/listen_address.cpp
+  lib/client_session.cpp
+  lib/server.cpp
+  lib/config.cpp
+  lib/recorder.cpp
+  lib/device_runner.cpp
+  lib/daemon.cpp
+  lib/tcp_client.cpp
+)
+target_include_directories(imud_daemon_core PUBLIC lib)
+# Standalone Asio (Debian libasio-dev) is header-only and has no CMake target.
+target_compile_definitions(imud_daemon_core PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED
+  IMUD_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(imud_daemon_core
+  PUBLIC imud::drivers imud::fusion imud::formats nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
+  PRIVATE tomlplusplus::tomlplusplus)
+imud_target_defaults(imud_daemon_core)
+
 add_executable(imuctl
   imuctl/main.cpp
   imuctl/cmd_sim.cpp
   imuctl/cmd_fuse.cpp
   imuctl/cmd_eval.cpp
+  imuctl/cmd_watch.cpp
+  imuctl/cmd_dump.cpp
 )
-target_link_libraries(imuctl PRIVATE imud::sim imud::formats imud::fusion CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(imuctl PRIVATE imud_daemon_core imud::sim imud::formats imud::fusion CLI11::CLI11 spdlog::spdlog)
 imud_target_defaults(imuctl)
 
 add_executable(imud
   imud/main.cpp
 )
-target_link_libraries(imud PRIVATE imud::drivers imud::sim imud::fusion CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(imud PRIVATE imud_daemon_core imud::drivers imud::sim imud::fusion CLI11::CLI11 spdlog::spdlog)
 imud_target_defaults(imud)

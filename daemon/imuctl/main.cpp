@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   imud::imuctl::add_sim_command(app);
   imud::imuctl::add_fuse_command(app);
   imud::imuctl::add_eval_command(app);
+  imud::imuctl::add_watch_command(app);
+  imud::imuctl::add_dump_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

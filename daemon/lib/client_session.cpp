@@ -1,0 +1,178 @@
+#include "client_session.hpp"
+
+#include "server.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+namespace imud::daemon {
+
+using json = nlohmann::ordered_json;
+
+namespace {
+constexpr std::size_t kMaxBuffersPerWrite = 64;
+
+std::shared_ptr<spdlog::logger> client_log() {
+  static auto log = spdlog::get("client") ? spdlog::get("client") : spdlog::default_logger();
+  return log;
+}
+}  // namespace
+
+std::shared_ptr<const std::string> ReportLines::att(WorldFrame frame, bool timing) {
+  auto& slot = att_[(frame == WorldFrame::ned ? 2u : 0u) + (timing ? 1u : 0u)];
+  if (!slot && report_.estimate) {
+    slot = std::make_shared<const std::string>(to_line(att_object(
+        device_, *report_.estimate, frame, report_.unix_ns, timing ? std::optional(report_.t_in_ns) : std::nullopt)));
+  }
+  return slot;
+}
+
+std::shared_ptr<const std::string> ReportLines::imu(bool timing) {
+  auto& slot = imu_[timing ? 1u : 0u];
+  if (!slot)
+    slot = std::make_shared<const std::string>(to_line(
+        imu_object(device_, report_.sample, report_.unix_ns, timing ? std::optional(report_.t_in_ns) : std::nullopt)));
+  return slot;
+}
+
+ClientSession::ClientSession(Server& server, asio::ip::tcp::socket socket, std::size_t device_count)
+    : server_(server), socket_(std::move(socket)), next_due_ns_(device_count, 0), rate_started_(device_count, false) {
+  std::error_code ec;
+  const auto remote = socket_.remote_endpoint(ec);
+  peer_ = ec ? std::string("?") : remote.address().to_string() + ":" + std::to_string(remote.port());
+}
+
+void ClientSession::start() {
+  send(version_object());
+  read();
+}
+
+void ClientSession::read() {
+  socket_.async_read_some(asio::buffer(read_buffer_), [self = shared_from_this()](std::error_code ec, std::size_t n) {
+    if (self->closed_) return;
+    if (ec) {
+      self->server_.session_closed(self, false);
+      return;
+    }
+    self->splitter_.feed(std::string_view(self->read_buffer_.data(), n));
+    while (auto request = self->splitter_.next()) {
+      self->handle_request(*request);
+      if (self->closed_) return;
+    }
+    self->read();
+  });
+}
+
+void ClientSession::handle_request(const std::string& text) {
+  const Request r = parse_request(text);
+  client_log()->debug("{}: request {}", peer_, text.substr(0, kMaxRequestLength));
+  switch (r.kind) {
+    case Request::Kind::error:
+      send(error_object(r.error));
+      break;
+    case Request::Kind::version:
+      send(version_object());
+      break;
+    case Request::Kind::devices:
+      send(devices_object(server_.devices()));
+      break;
+    case Request::Kind::watch: {
+      const bool was_streaming = policy_.streaming();
+      policy_ = apply_watch(policy_, r.watch);
+      if (r.watch.rate_hz) std::fill(rate_started_.begin(), rate_started_.end(), false);
+      if (policy_.streaming() && !was_streaming) std::fill(rate_started_.begin(), rate_started_.end(), false);
+      send(devices_object(server_.devices()));
+      send(watch_object(policy_));
+      break;
+    }
+    case Request::Kind::poll: {
+      json att = json::array();
+      std::size_t active = 0;
+      const auto& devices = server_.devices();
+      const auto latest = server_.latest_reports();
+      for (std::size_t i = 0; i < devices.size(); ++i) {
+        if (devices[i].activated_unix_ns) ++active;
+        if (i < latest.size() && latest[i] && latest[i]->estimate && wants_device(devices[i].path))
+          att.push_back(att_object(devices[i].path, *latest[i]->estimate, policy_.frame, latest[i]->unix_ns,
+                                   policy_.timing ? std::optional(latest[i]->t_in_ns) : std::nullopt));
+      }
+      const auto now = std::chrono::system_clock::now().time_since_epoch();
+      send(json{{"class", "POLL"},
+                {"time", iso8601_utc(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count())},
+                {"active", active},
+                {"att", std::move(att)}});
+      break;
+    }
+  }
+}
+
+bool ClientSession::wants_device(const std::string& path) const { return !policy_.device || *policy_.device == path; }
+
+void ClientSession::offer(std::size_t device, const Report& report, ReportLines& lines) {
+  if (closed_ || !policy_.streaming()) return;
+  if (!report.estimate && !policy_.imu) return;
+  if (policy_.rate_hz > 0 && device < next_due_ns_.size()) {
+    // Decimate in sample time, so a replay at any speed keeps the same reports, and the average
+    // rate is exactly the one asked for (the due time advances by whole intervals).
+    const std::int64_t t = report.sample.timestamp_ns;
+    const auto interval_ns = static_cast<std::int64_t>(std::llround(1e9 / policy_.rate_hz));
+    if (!rate_started_[device] || t < next_due_ns_[device] - interval_ns) {
+      rate_started_[device] = true;
+      next_due_ns_[device] = t;
+    }
+    if (t < next_due_ns_[device]) return;
+    next_due_ns_[device] += interval_ns;
+    if (next_due_ns_[device] <= t) next_due_ns_[device] = t + interval_ns;  // fell behind: restart
+  }
+  if (policy_.imu) send(lines.imu(policy_.timing));
+  if (report.estimate) send(lines.att(policy_.frame, policy_.timing));
+}
+
+void ClientSession::announce_device(const DeviceInfo& device) {
+  if (closed_ || !policy_.streaming() || !wants_device(device.path)) return;
+  send(device_object(device));
+}
+
+void ClientSession::send(const json& object) { send(std::make_shared<const std::string>(to_line(object))); }
+
+void ClientSession::send(std::shared_ptr<const std::string> line) {
+  if (closed_ || !line) return;
+  if (queue_.size() >= server_.queue_limit()) {
+    server_.session_closed(shared_from_this(), true);
+    return;
+  }
+  queue_.push_back(std::move(line));
+  if (!writing_) write_queued();
+}
+
+void ClientSession::write_queued() {
+  writing_ = true;
+  write_buffers_.clear();
+  in_flight_ = std::min(queue_.size(), kMaxBuffersPerWrite);
+  for (std::size_t i = 0; i < in_flight_; ++i) write_buffers_.push_back(asio::buffer(*queue_[i]));
+  asio::async_write(socket_, write_buffers_, [self = shared_from_this()](std::error_code ec, std::size_t) {
+    if (self->closed_) return;
+    if (ec) {
+      self->server_.session_closed(self, false);
+      return;
+    }
+    self->queue_.erase(self->queue_.begin(), self->queue_.begin() + static_cast<std::ptrdiff_t>(self->in_flight_));
+    self->in_flight_ = 0;
+    if (self->queue_.empty())
+      self->writing_ = false;
+    else
+      self->write_queued();
+  });
+}
+
+void ClientSession::close() {
+  if (closed_) return;
+  closed_ = true;
+  std::error_code ec;
+  socket_.shutdown(asio::ip::tcp::socket::shutdown_both, ec);
+  socket_.close(ec);
+  // The queue stays until the session is destroyed: a pending write may still refer to it.
+}
+
+}  // namespace imud::daemon

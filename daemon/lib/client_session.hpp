@@ -1,0 +1,67 @@
+#pragma once
+// One connected client: reads requests, holds its watch policy, and writes queued lines.
+
+#include "gpsd_protocol.hpp"
+#include "report.hpp"
+
+#include <asio.hpp>
+
+#include <array>
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace imud::daemon {
+
+class Server;
+
+/// The lines one report turns into, formatted once and shared by every client that wants them.
+class ReportLines {
+ public:
+  ReportLines(const std::string& device, const Report& report) : device_(device), report_(report) {}
+  std::shared_ptr<const std::string> att(WorldFrame frame, bool timing);
+  std::shared_ptr<const std::string> imu(bool timing);
+
+ private:
+  const std::string& device_;
+  const Report& report_;
+  std::array<std::shared_ptr<const std::string>, 4> att_;
+  std::array<std::shared_ptr<const std::string>, 2> imu_;
+};
+
+class ClientSession : public std::enable_shared_from_this<ClientSession> {
+ public:
+  ClientSession(Server& server, asio::ip::tcp::socket socket, std::size_t device_count);
+  void start();
+  /// Offers one report; sends what the policy asks for, honouring the rate limit.
+  void offer(std::size_t device, const Report& report, ReportLines& lines);
+  /// A device appeared or went away.
+  void announce_device(const DeviceInfo& device);
+  void close();
+  const std::string& peer() const { return peer_; }
+
+ private:
+  void read();
+  void handle_request(const std::string& text);
+  void send(std::shared_ptr<const std::string> line);
+  void send(const nlohmann::ordered_json& object);
+  void write_queued();
+  bool wants_device(const std::string& path) const;
+
+  Server& server_;
+  asio::ip::tcp::socket socket_;
+  std::string peer_;
+  std::array<char, 512> read_buffer_{};
+  RequestSplitter splitter_;
+  WatchPolicy policy_;
+  std::vector<std::int64_t> next_due_ns_;  // per device, in sample time, for the rate limit
+  std::vector<bool> rate_started_;
+  std::deque<std::shared_ptr<const std::string>> queue_;
+  std::vector<asio::const_buffer> write_buffers_;
+  std::size_t in_flight_ = 0;
+  bool writing_ = false;
+  bool closed_ = false;
+};
+
+}  // namespace imud::daemon

@@ -1,0 +1,248 @@
+#include "config.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace imud::daemon {
+
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const toml::source_region& where, const std::string& key, const std::string& what) const {
+    std::string at = path_;
+    if (where.begin.line) at += ":" + std::to_string(where.begin.line) + ":" + std::to_string(where.begin.column);
+    throw ConfigError(at + ": " + key + ": " + what);
+  }
+
+  /// Every key of `table` must be in `known`: a typo fails loudly instead of being ignored.
+  void check_keys(const toml::table& table, const std::string& prefix, std::initializer_list<std::string_view> known) const {
+    for (const auto& [key, node] : table) {
+      bool ok = false;
+      for (auto k : known) ok = ok || k == key.str();
+      if (!ok) {
+        std::string list;
+        for (auto k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+        fail(key.source(), prefix + std::string(key.str()), "unknown key (known here: " + list + ")");
+      }
+    }
+  }
+
+  std::string string(const toml::node& node, const std::string& key) const {
+    if (const auto* s = node.as_string()) return s->get();
+    fail(node.source(), key, "expected a string");
+  }
+
+  double number(const toml::node& node, const std::string& key, double min, bool min_inclusive = true) const {
+    const auto v = node.value<double>();
+    if (!v || !(node.is_floating_point() || node.is_integer()) || !std::isfinite(*v))
+      fail(node.source(), key, "expected a number");
+    if (min_inclusive ? *v < min : *v <= min)
+      fail(node.source(), key, "must be " + std::string(min_inclusive ? ">= " : "> ") + std::to_string(min));
+    return *v;
+  }
+
+  std::int64_t integer(const toml::node& node, const std::string& key, std::int64_t min, std::int64_t max) const {
+    const auto* i = node.as_integer();
+    if (!i) fail(node.source(), key, "expected an integer");
+    if (i->get() < min || i->get() > max)
+      fail(node.source(), key, "must be in " + std::to_string(min) + ".." + std::to_string(max));
+    return i->get();
+  }
+
+  const toml::table& table(const toml::node& node, const std::string& key) const {
+    if (const auto* t = node.as_table()) return *t;
+    fail(node.source(), key, "expected a table");
+  }
+
+  ListenAddress listen(const toml::node& node, const std::string& key) const {
+    const auto a = parse_listen_address(string(node, key));
+    if (!a) fail(node.source(), key, "expected HOST:PORT, e.g. \"127.0.0.1:2948\"");
+    return *a;
+  }
+
+  void complementary(const toml::table& t, const std::string& p, fusion::ComplementaryParams& c) const {
+    check_keys(t, p, {"accel_gain_per_s", "mag_gain_per_s", "integral_gain_per_s2", "integral_limit_rad_s",
+                      "accel_rejection_m_s2", "mag_norm_tolerance_uT", "mag_dip_tolerance_rad", "mag_reacquire_s",
+                      "startup_s", "startup_gain_factor"});
+    for (const auto& [k, n] : t) {
+      const std::string key = p + std::string(k.str());
+      if (k == "accel_gain_per_s") c.accel_gain_per_s = number(n, key, 0);
+      if (k == "mag_gain_per_s") c.mag_gain_per_s = number(n, key, 0);
+      if (k == "integral_gain_per_s2") c.integral_gain_per_s2 = number(n, key, 0);
+      if (k == "integral_limit_rad_s") c.integral_limit_rad_s = number(n, key, 0);
+      if (k == "accel_rejection_m_s2") c.accel_rejection_m_s2 = number(n, key, 0);
+      if (k == "mag_norm_tolerance_uT") c.mag_norm_tolerance_uT = number(n, key, 0);
+      if (k == "mag_dip_tolerance_rad") c.mag_dip_tolerance_rad = number(n, key, 0);
+      if (k == "mag_reacquire_s") c.mag_reacquire_s = number(n, key, 0);
+      if (k == "startup_s") c.startup_s = number(n, key, 0);
+      if (k == "startup_gain_factor") c.startup_gain_factor = number(n, key, 1);
+    }
+  }
+
+  DeviceConfig device(const toml::table& t, const std::string& p) const {
+    check_keys(t, p, {"uri", "name", "filter", "integrator", "axis_remap", "initial_q_world_body", "gap_threshold_s",
+                      "startup_s", "gyro_range_rad_s", "accel_range_m_s2", "mag_range_uT", "complementary", "rest",
+                      "gyro_bias"});
+    DeviceConfig d;
+    auto& tc = d.tracker;
+    const auto* uri = t.get("uri");
+    if (!uri) fail(t.source(), p + "uri", "missing (every [[device]] needs a uri, e.g. uri = \"sim:default\")");
+    d.uri = string(*uri, p + "uri");
+    for (const auto& [k, n] : t) {
+      const std::string key = p + std::string(k.str());
+      if (k == "name") d.name = string(n, key);
+      if (k == "filter") {
+        tc.filter = string(n, key);
+        std::string list;
+        bool known = false;
+        for (const auto& f : fusion::known_filter_names()) {
+          known = known || f == tc.filter;
+          list += (list.empty() ? "" : ", ") + f;
+        }
+        if (!known) fail(n.source(), key, "unknown filter '" + tc.filter + "' (known: " + list + ")");
+      }
+      if (k == "integrator") {
+        const auto kind = fusion::parse_integrator(string(n, key));
+        if (!kind) fail(n.source(), key, "unknown integrator (known: euler, exponential, coning)");
+        tc.integrator = *kind;
+      }
+      if (k == "axis_remap") {
+        const auto remap = fusion::AxisRemap::parse(string(n, key));
+        if (!remap)
+          fail(n.source(), key, "expected three signed axes, a proper rotation, e.g. \"x,-z,y\" or \"identity\"");
+        tc.axis_remap = *remap;
+      }
+      if (k == "initial_q_world_body") {
+        const auto* a = n.as_array();
+        if (!a || a->size() != 4) fail(n.source(), key, "expected [w, x, y, z]");
+        fusion::QuatWxyz wxyz{};
+        for (std::size_t i = 0; i < 4; ++i) wxyz[i] = number(*a->get(i), key, -1e9);
+        const fusion::Quat q = fusion::quat_from_wxyz(wxyz);
+        if (!(q.norm() > 1e-9)) fail(n.source(), key, "quaternion has zero norm");
+        tc.initial_q_world_body = q.normalized();
+      }
+      if (k == "gap_threshold_s") tc.gap_threshold_s = number(n, key, 0, false);
+      if (k == "startup_s") tc.startup_s = number(n, key, 0);
+      if (k == "gyro_range_rad_s") tc.gyro_range_rad_s = number(n, key, 0, false);
+      if (k == "accel_range_m_s2") tc.accel_range_m_s2 = number(n, key, 0, false);
+      if (k == "mag_range_uT") tc.mag_range_uT = number(n, key, 0, false);
+      if (k == "complementary") complementary(table(n, key), key + ".", tc.complementary);
+      if (k == "rest") {
+        const auto& r = table(n, key);
+        check_keys(r, key + ".", {"gyro_threshold_rad_s", "accel_threshold_m_s2", "max_bias_rad_s", "min_duration_s",
+                                  "filter_tau_s"});
+        for (const auto& [rk, rn] : r) {
+          const std::string rkey = key + "." + std::string(rk.str());
+          if (rk == "gyro_threshold_rad_s") tc.rest.gyro_threshold_rad_s = number(rn, rkey, 0, false);
+          if (rk == "accel_threshold_m_s2") tc.rest.accel_threshold_m_s2 = number(rn, rkey, 0, false);
+          if (rk == "max_bias_rad_s") tc.rest.max_bias_rad_s = number(rn, rkey, 0, false);
+          if (rk == "min_duration_s") tc.rest.min_duration_s = number(rn, rkey, 0);
+          if (rk == "filter_tau_s") tc.rest.filter_tau_s = number(rn, rkey, 0, false);
+        }
+      }
+      if (k == "gyro_bias") {
+        const auto& b = table(n, key);
+        check_keys(b, key + ".", {"tau_s"});
+        if (const auto* tau = b.get("tau_s")) tc.gyro_bias.tau_s = number(*tau, key + ".tau_s", 0, false);
+      }
+    }
+    tc.complementary.integrator = tc.integrator;
+    return d;
+  }
+
+  DaemonConfig root(const toml::table& t) const {
+    check_keys(t, "", {"log_level", "listen", "record", "clients", "device"});
+    DaemonConfig c;
+    for (const auto& [k, n] : t) {
+      const std::string key(k.str());
+      if (k == "log_level") {
+        c.log_level = string(n, key);
+        if (!is_log_level(c.log_level))
+          fail(n.source(), key, "expected one of trace, debug, info, warn, error, critical, off");
+      }
+      if (k == "listen") {
+        c.server.listen.clear();
+        if (const auto* a = n.as_array()) {
+          if (a->empty()) fail(n.source(), key, "needs at least one HOST:PORT");
+          for (std::size_t i = 0; i < a->size(); ++i)
+            c.server.listen.push_back(listen(*a->get(i), key + "[" + std::to_string(i) + "]"));
+        } else {
+          c.server.listen.push_back(listen(n, key));
+        }
+      }
+      if (k == "record") {
+        const auto& r = table(n, key);
+        check_keys(r, "record.", {"dir"});
+        if (const auto* dir = r.get("dir")) c.record_dir = string(*dir, "record.dir");
+      }
+      if (k == "clients") {
+        const auto& cl = table(n, key);
+        check_keys(cl, "clients.", {"queue_limit", "send_buffer_bytes"});
+        if (const auto* q = cl.get("queue_limit"))
+          c.server.client_queue_limit = static_cast<std::size_t>(integer(*q, "clients.queue_limit", 1, 1 << 24));
+        if (const auto* s = cl.get("send_buffer_bytes"))
+          c.server.client_send_buffer_bytes = static_cast<int>(integer(*s, "clients.send_buffer_bytes", 0, 1 << 28));
+      }
+      if (k == "device") {
+        const auto* a = n.as_array();
+        if (!a) fail(n.source(), key, "expected an array of tables: write [[device]]");
+        for (std::size_t i = 0; i < a->size(); ++i) {
+          const std::string p = "device[" + std::to_string(i) + "].";
+          c.devices.push_back(device(table(*a->get(i), "device[" + std::to_string(i) + "]"), p));
+        }
+      }
+    }
+    return c;
+  }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+bool is_log_level(std::string_view l) {
+  return l == "trace" || l == "debug" || l == "info" || l == "warn" || l == "error" || l == "critical" || l == "off";
+}
+
+DaemonConfig parse_config(std::string_view text, const std::string& path) {
+  Reader reader(path);
+  toml::table table;
+  try {
+    table = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw ConfigError(path + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) + ": " +
+                      std::string(e.description()));
+  }
+  return reader.root(table);
+}
+
+DaemonConfig load_config_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot read the config file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_config(text.str(), path);
+}
+
+std::vector<std::string> device_paths(const std::vector<DeviceConfig>& devices) {
+  std::vector<std::string> paths;
+  std::map<std::string, int> seen;
+  for (const auto& d : devices) {
+    std::string p = d.name.empty() ? d.uri : d.name;
+    const int n = ++seen[p];
+    if (n > 1) p += "#" + std::to_string(n);
+    paths.push_back(p);
+  }
+  return paths;
+}
+
+}  // namespace imud::daemon

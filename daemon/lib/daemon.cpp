@@ -1,0 +1,112 @@
+#include "daemon.hpp"
+
+#include "device_runner.hpp"
+#include "recorder.hpp"
+#include "server.hpp"
+
+#include "imud/drivers/open_source.hpp"
+
+#include <asio.hpp>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <memory>
+#include <vector>
+
+namespace imud::daemon {
+
+namespace {
+
+constexpr auto kFlushInterval = std::chrono::milliseconds(500);
+
+std::shared_ptr<spdlog::logger> daemon_log() {
+  static auto l = spdlog::get("daemon") ? spdlog::get("daemon") : spdlog::default_logger();
+  return l;
+}
+
+void schedule_flush(asio::steady_timer& timer, const std::vector<std::unique_ptr<DeviceRecorder>>& recorders) {
+  timer.expires_after(kFlushInterval);
+  timer.async_wait([&timer, &recorders](std::error_code ec) {
+    if (ec) return;
+    for (const auto& r : recorders) r->flush();
+    schedule_flush(timer, recorders);
+  });
+}
+
+}  // namespace
+
+int run_daemon(const DaemonConfig& config) {
+  const auto paths = device_paths(config.devices);
+
+  // Open everything that can fail before anything starts, so a mistake fails at once.
+  std::vector<std::unique_ptr<drivers::Source>> sources;
+  std::vector<DeviceInfo> infos;
+  std::vector<std::unique_ptr<DeviceRecorder>> recorders;
+  try {
+    for (std::size_t i = 0; i < config.devices.size(); ++i) {
+      sources.push_back(drivers::open_source(drivers::parse_device_uri(config.devices[i].uri)));
+      fusion::Tracker check(config.devices[i].tracker);  // validates the tracker settings
+      infos.push_back(DeviceInfo{paths[i], sources.back()->driver(), std::nullopt});
+      if (config.record_dir)
+        recorders.push_back(std::make_unique<DeviceRecorder>(*config.record_dir, paths[i], config.devices[i].uri));
+    }
+  } catch (const std::exception& e) {
+    daemon_log()->error("{}", e.what());
+    return 1;
+  }
+
+  asio::io_context io(1);
+  std::unique_ptr<Server> server;
+  try {
+    server = std::make_unique<Server>(io, config.server, infos);
+  } catch (const std::exception& e) {
+    daemon_log()->error("{}", e.what());
+    return 1;
+  }
+  for (const auto& ep : server->local_endpoints())
+    daemon_log()->info("listening on {}:{}", ep.address().to_string(), ep.port());
+  for (const auto& r : recorders) daemon_log()->info("recording into {}", r->directory());
+
+  std::vector<std::unique_ptr<DeviceRunner>> runners;
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    DeviceRecorder* recorder = recorders.empty() ? nullptr : recorders[i].get();
+    Server* srv = server.get();
+    RunnerSinks sinks;
+    sinks.on_device = [&io, srv, i](const DeviceInfo& info) {
+      asio::post(io, [srv, i, info] { srv->set_device(i, info); });
+    };
+    sinks.on_report = [&io, srv, i, recorder](std::shared_ptr<const Report> report) {
+      if (recorder) recorder->write(report->sample, report->estimate);
+      asio::post(io, [srv, i, report = std::move(report)]() mutable { srv->publish(i, std::move(report)); });
+    };
+    runners.push_back(
+        std::make_unique<DeviceRunner>(paths[i], std::move(sources[i]), config.devices[i].tracker, std::move(sinks)));
+  }
+
+  asio::steady_timer flush_timer(io);
+  if (!recorders.empty()) schedule_flush(flush_timer, recorders);
+
+  asio::signal_set signals(io, SIGINT, SIGTERM);
+  std::signal(SIGPIPE, SIG_IGN);
+  signals.async_wait([&](std::error_code ec, int signal_number) {
+    if (ec) return;
+    daemon_log()->info("{}: shutting down", signal_number == SIGINT ? "SIGINT" : "SIGTERM");
+    for (auto& r : runners) r->stop();
+    for (auto& r : recorders) r->close();
+    flush_timer.cancel();
+    const auto& s = server->stats();
+    daemon_log()->info("clients: {} accepted, {} dropped for not reading, {} disconnected", s.clients_accepted,
+                       s.clients_dropped_slow, s.clients_disconnected);
+    server->stop();
+    io.stop();
+  });
+
+  for (auto& r : runners) r->start();
+  io.run();
+  for (auto& r : runners) r->stop();
+  for (auto& r : recorders) r->close();
+  daemon_log()->info("stopped");
+  return 0;
+}
+
+}  // namespace imud::daemon

@@ -1,0 +1,78 @@
+#include "recorder.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace imud::daemon {
+
+namespace fs = std::filesystem;
+
+std::string recording_dir_name(const std::string& device_path) {
+  std::string out;
+  for (const char c : device_path) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+                      c == '_' || c == '.';
+    out += keep ? c : '_';
+  }
+  if (out.empty() || out == "." || out == "..") out = "device";
+  return out;
+}
+
+DeviceRecorder::DeviceRecorder(const std::string& dir, const std::string& device_path, const std::string& uri)
+    : directory_((fs::path(dir) / recording_dir_name(device_path)).string()), uri_(uri) {
+  std::error_code ec;
+  fs::create_directories(directory_, ec);
+  if (ec) throw std::runtime_error("record: cannot create " + directory_ + ": " + ec.message());
+  const fs::path csv = fs::path(directory_) / "imu.csv";
+  const fs::path tum = fs::path(directory_) / "estimate.tum";
+  if (fs::exists(csv) || fs::exists(tum))
+    throw std::runtime_error("record: " + directory_ + " already holds a recording; choose another --record DIR");
+  samples_ = std::make_unique<formats::EurocCsvWriter>(csv.string(), /*with_mag=*/true);
+  estimates_ = std::make_unique<formats::TumWriter>(
+      tum.string(), "imud estimates of " + device_path + " (" + uri + "), q_world_body with world ENU");
+}
+
+DeviceRecorder::~DeviceRecorder() { close(); }
+
+void DeviceRecorder::write(const fusion::ImuSample& sample, const std::optional<fusion::Estimate>& estimate) {
+  std::lock_guard lock(mutex_);
+  if (!samples_) return;
+  samples_->write(sample);
+  if (estimate) estimates_->write(formats::TumPose{estimate->timestamp_ns, Eigen::Vector3d::Zero(), estimate->q_world_body});
+}
+
+void DeviceRecorder::write_raw(std::int64_t receive_ns, std::span<const std::uint8_t> bytes) {
+  std::lock_guard lock(mutex_);
+  if (!samples_) return;
+  if (!raw_) {
+    const std::string path = (fs::path(directory_) / "raw.bin").string();
+    raw_.reset(std::fopen(path.c_str(), "wb"));
+    if (!raw_) throw std::runtime_error("record: cannot create " + path);
+    const std::string header = "# imud raw capture: " + uri_ + "; records: int64 receive_ns, uint32 length, bytes (LE)\n";
+    std::fwrite(header.data(), 1, header.size(), raw_.get());
+  }
+  std::uint8_t head[12];
+  const auto t = static_cast<std::uint64_t>(receive_ns);
+  const auto n = static_cast<std::uint32_t>(bytes.size());
+  for (int i = 0; i < 8; ++i) head[i] = static_cast<std::uint8_t>(t >> (8 * i));
+  for (int i = 0; i < 4; ++i) head[8 + i] = static_cast<std::uint8_t>(n >> (8 * i));
+  std::fwrite(head, 1, sizeof head, raw_.get());
+  std::fwrite(bytes.data(), 1, bytes.size(), raw_.get());
+}
+
+void DeviceRecorder::flush() {
+  std::lock_guard lock(mutex_);
+  if (!samples_) return;
+  samples_->flush();
+  estimates_->flush();
+  if (raw_) std::fflush(raw_.get());
+}
+
+void DeviceRecorder::close() {
+  std::lock_guard lock(mutex_);
+  samples_.reset();  // the writers flush in their destructors
+  estimates_.reset();
+  raw_.reset();
+}
+
+}  // namespace imud::daemon

@@ -1,0 +1,117 @@
+#include "server.hpp"
+
+#include "client_session.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <stdexcept>
+
+namespace imud::daemon {
+
+namespace {
+std::shared_ptr<spdlog::logger> daemon_log() {
+  static auto l = spdlog::get("daemon") ? spdlog::get("daemon") : spdlog::default_logger();
+  return l;
+}
+}  // namespace
+
+Server::Server(asio::io_context& io, ServerOptions options, std::vector<DeviceInfo> devices)
+    : io_(io), options_(std::move(options)), devices_(std::move(devices)), latest_(devices_.size()) {
+  asio::ip::tcp::resolver resolver(io_);
+  for (const auto& address : options_.listen) {
+    std::error_code ec;
+    const auto results = resolver.resolve(address.host, std::to_string(address.port),
+                                          asio::ip::resolver_base::passive | asio::ip::resolver_base::numeric_service, ec);
+    if (ec || results.empty())
+      throw std::runtime_error("listen " + address.text() + ": cannot resolve host: " + ec.message());
+    const asio::ip::tcp::endpoint endpoint = results.begin()->endpoint();
+    auto acceptor = std::make_unique<asio::ip::tcp::acceptor>(io_);
+    acceptor->open(endpoint.protocol(), ec);
+    if (!ec) acceptor->set_option(asio::ip::tcp::acceptor::reuse_address(true), ec);
+    if (!ec) acceptor->bind(endpoint, ec);
+    if (!ec) acceptor->listen(asio::socket_base::max_listen_connections, ec);
+    if (ec) throw std::runtime_error("listen " + address.text() + ": " + ec.message());
+    acceptors_.push_back(std::move(acceptor));
+  }
+  for (std::size_t i = 0; i < acceptors_.size(); ++i) accept(i);
+}
+
+Server::~Server() { stop(); }
+
+std::vector<asio::ip::tcp::endpoint> Server::local_endpoints() const {
+  std::vector<asio::ip::tcp::endpoint> out;
+  for (const auto& a : acceptors_) {
+    std::error_code ec;
+    const auto ep = a->local_endpoint(ec);
+    if (!ec) out.push_back(ep);
+  }
+  return out;
+}
+
+void Server::accept(std::size_t index) {
+  acceptors_[index]->async_accept([this, index](std::error_code ec, asio::ip::tcp::socket socket) {
+    if (stopped_) return;
+    if (!ec) {
+      std::error_code opt_ec;
+      socket.set_option(asio::ip::tcp::no_delay(true), opt_ec);
+      if (options_.client_send_buffer_bytes > 0)
+        socket.set_option(asio::socket_base::send_buffer_size(options_.client_send_buffer_bytes), opt_ec);
+      auto session = std::make_shared<ClientSession>(*this, std::move(socket), devices_.size());
+      sessions_.insert(session);
+      ++stats_.clients_accepted;
+      stats_.clients_now = sessions_.size();
+      daemon_log()->info("client {} connected ({} now)", session->peer(), sessions_.size());
+      session->start();
+    } else if (ec != asio::error::operation_aborted) {
+      daemon_log()->warn("accept failed: {}", ec.message());
+    }
+    accept(index);
+  });
+}
+
+void Server::publish(std::size_t device, std::shared_ptr<const Report> report) {
+  if (device >= devices_.size() || !report) return;
+  ++stats_.reports_in;
+  if (report->estimate) latest_[device] = report;
+  if (sessions_.empty()) return;
+  ReportLines lines(devices_[device].path, *report);
+  // A session may drop itself while offered a line, so iterate over a copy.
+  const std::vector<std::shared_ptr<ClientSession>> sessions(sessions_.begin(), sessions_.end());
+  for (const auto& s : sessions) s->offer(device, *report, lines);
+}
+
+void Server::set_device(std::size_t device, DeviceInfo info) {
+  if (device >= devices_.size()) return;
+  devices_[device] = std::move(info);
+  if (!devices_[device].activated_unix_ns) latest_[device].reset();
+  const std::vector<std::shared_ptr<ClientSession>> sessions(sessions_.begin(), sessions_.end());
+  for (const auto& s : sessions) s->announce_device(devices_[device]);
+}
+
+void Server::session_closed(const std::shared_ptr<ClientSession>& session, bool slow) {
+  if (sessions_.erase(session) == 0) return;
+  session->close();
+  stats_.clients_now = sessions_.size();
+  if (slow) {
+    ++stats_.clients_dropped_slow;
+    daemon_log()->warn("client {} dropped: not reading, {} lines queued ({} dropped so far)", session->peer(),
+                options_.client_queue_limit, stats_.clients_dropped_slow);
+  } else {
+    ++stats_.clients_disconnected;
+    daemon_log()->info("client {} disconnected ({} now)", session->peer(), sessions_.size());
+  }
+}
+
+void Server::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  for (auto& a : acceptors_) {
+    std::error_code ec;
+    a->close(ec);
+  }
+  for (const auto& s : sessions_) s->close();
+  sessions_.clear();
+  stats_.clients_now = 0;
+}
+
+}  // namespace imud::daemon

@@ -1,0 +1,75 @@
+#pragma once
+// The client protocol server: TCP acceptors and client sessions on one asio event loop.
+// Everything here runs on the event-loop thread; reader threads hand reports over with asio::post.
+// The loop never waits on a client: each client has a bounded queue of outgoing lines, and a client
+// whose queue is full (it stopped reading and its socket buffer filled) is dropped, counted and
+// logged; the others do not notice.
+
+#include "gpsd_protocol.hpp"
+#include "listen_address.hpp"
+#include "report.hpp"
+
+#include <asio.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace imud::daemon {
+
+struct ServerOptions {
+  std::vector<ListenAddress> listen{ListenAddress{}};
+  std::size_t client_queue_limit = 1024;     // outgoing lines per client before it is dropped
+  int client_send_buffer_bytes = 128 * 1024;  // SO_SNDBUF per client socket; 0 = kernel default
+};
+
+struct ServerStats {
+  std::uint64_t clients_accepted = 0;
+  std::uint64_t clients_dropped_slow = 0;  // queue full
+  std::uint64_t clients_disconnected = 0;  // closed by the client or a socket error
+  std::uint64_t reports_in = 0;
+  std::size_t clients_now = 0;
+};
+
+class ClientSession;
+
+class Server {
+ public:
+  /// Binds every listen address; throws std::runtime_error naming the address on failure.
+  Server(asio::io_context& io, ServerOptions options, std::vector<DeviceInfo> devices);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  /// The bound endpoints (with the real port when 0 was asked for).
+  std::vector<asio::ip::tcp::endpoint> local_endpoints() const;
+
+  void publish(std::size_t device, std::shared_ptr<const Report> report);
+  /// A device appeared or went away: remembered for DEVICES, announced to watchers as DEVICE.
+  void set_device(std::size_t device, DeviceInfo info);
+  /// Closes the acceptors and every client.
+  void stop();
+  const ServerStats& stats() const { return stats_; }
+
+  // For sessions.
+  const std::vector<DeviceInfo>& devices() const { return devices_; }
+  std::vector<std::shared_ptr<const Report>> latest_reports() const { return latest_; }
+  std::size_t queue_limit() const { return options_.client_queue_limit; }
+  void session_closed(const std::shared_ptr<ClientSession>& session, bool slow);
+
+ private:
+  void accept(std::size_t acceptor_index);
+
+  asio::io_context& io_;
+  ServerOptions options_;
+  std::vector<std::unique_ptr<asio::ip::tcp::acceptor>> acceptors_;
+  std::set<std::shared_ptr<ClientSession>> sessions_;
+  std::vector<DeviceInfo> devices_;
+  std::vector<std::shared_ptr<const Report>> latest_;
+  ServerStats stats_;
+  bool stopped_ = false;
+};
+
+}  // namespace imud::daemon

@@ -1,0 +1,41 @@
+#include "imud/drivers/open_source.hpp"
+
+#include "imud/drivers/replay_source.hpp"
+
+#if __has_include("imud/drivers/sim_source.hpp")
+#include "imud/drivers/sim_source.hpp"
+#define IMUD_HAVE_SIM_SOURCE 1
+#else
+#define IMUD_HAVE_SIM_SOURCE 0
+#endif
+
+#include <stdexcept>
+
+namespace imud::drivers {
+
+std::vector<std::string> supported_schemes() {
+#if IMUD_HAVE_SIM_SOURCE
+  return {"sim", "replay"};
+#else
+  return {"replay"};
+#endif
+}
+
+std::unique_ptr<Source> open_source(const DeviceUri& uri) {
+  if (uri.scheme == "replay")
+    return std::make_unique<ReplaySource>(uri.text, uri.path, parse_replay_options(uri));
+  if (uri.scheme == "sim") {
+#if IMUD_HAVE_SIM_SOURCE
+    return make_sim_source(uri);
+#else
+    throw std::invalid_argument("device '" + uri.text + "': the simulator source is not built into this imud");
+#endif
+  }
+  if (uri.scheme == "serial" || uri.scheme == "hid")
+    throw std::invalid_argument("device '" + uri.text + "': " + uri.scheme + " devices are not supported yet");
+  std::string known;
+  for (const auto& s : supported_schemes()) known += (known.empty() ? "" : ", ") + s + ":";
+  throw std::invalid_argument("device '" + uri.text + "': unknown scheme '" + uri.scheme + "' (known: " + known + ")");
+}
+
+}  // namespace imud::drivers
