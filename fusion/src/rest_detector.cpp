@@ -23,6 +23,7 @@ void RestDetector::reset() {
   accel_initialized_ = false;
   quiet_s_ = 0.0;
   at_rest_ = false;
+  quiet_since_start_ = true;
 }
 
 bool RestDetector::update(const Vec3& gyro, const Vec3* accel, double dt_s) {
@@ -43,6 +44,7 @@ bool RestDetector::update(const Vec3& gyro, const Vec3* accel, double dt_s) {
     quiet = quiet && (*accel - accel_lp_).squaredNorm() <= accel_threshold2_;
   }
   quiet_s_ = quiet ? quiet_s_ + dt_s : 0.0;
+  quiet_since_start_ = quiet_since_start_ && quiet;
   at_rest_ = quiet && quiet_s_ >= params_.min_duration_s;
   return at_rest_;
 }

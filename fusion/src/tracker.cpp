@@ -80,6 +80,21 @@ std::optional<Estimate> Tracker::update(const ImuSample& raw) {
 
   // Rest detection and bias run on the gyro as measured; a saturated gyro is never rest.
   const bool at_rest = rest_.update(s.gyro_rad_s, accel, v.dt_s) && !v.gyro_saturated;
+  if (at_rest && !start_rest_done_ && rest_.quiet_since_start()) {
+    // The start-up rest: the device has been still since its first sample, so whatever the
+    // unknown bias integrated into q until now is spurious. Start over from the initial orientation
+    // (given, or from the averaged gravity and the current field), with the bias of this rest.
+    start_rest_done_ = true;
+    Quat q0 = filter_->q_world_body();
+    if (config_.initial_q_world_body)
+      q0 = normalized_or_identity(*config_.initial_q_world_body);
+    else if (rest_.has_accel() && mag)
+      q0 = orientation_from_gravity_and_field(rest_.accel_lowpass_m_s2(), *mag);
+    else if (rest_.has_accel())
+      q0 = orientation_from_gravity(rest_.accel_lowpass_m_s2());
+    filter_->initialize(q0);
+  }
+  if (!rest_.quiet_since_start()) start_rest_done_ = true;
   if (at_rest) {
     bias_.update_at_rest(s.gyro_rad_s, v.dt_s);
     ++counters_.rest_samples;

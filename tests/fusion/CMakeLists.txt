@@ -4,5 +4,10 @@ imud_add_test_suite(imud_fusion_tests
   swing_twist_test.cpp
   orthonormalize_test.cpp
   integrators_test.cpp
+  axis_remap_test.cpp
+  rest_detector_test.cpp
+  metrics_test.cpp
+  tracker_input_test.cpp
+  filters_test.cpp
 )
 target_link_libraries(imud_fusion_tests PRIVATE imud::fusion)

@@ -37,6 +37,11 @@ class RestDetector {
   bool at_rest() const { return at_rest_; }
   /// Low-passed gyro: the bias estimate's input while at rest.
   const Vec3& gyro_lowpass_rad_s() const { return gyro_lp_; }
+  /// Low-passed accelerometer (valid once a sample had one): gravity while at rest.
+  const Vec3& accel_lowpass_m_s2() const { return accel_lp_; }
+  bool has_accel() const { return accel_initialized_; }
+  /// True while every sample since the first (or the last reset) was quiet.
+  bool quiet_since_start() const { return quiet_since_start_; }
 
  private:
   double alpha(double dt_s);
@@ -51,6 +56,7 @@ class RestDetector {
   Vec3 accel_lp_ = Vec3::Zero();
   double quiet_s_ = 0.0;
   bool at_rest_ = false;
+  bool quiet_since_start_ = true;
   double cached_dt_s_ = -1.0;  // alpha is recomputed only when dt changes
   double cached_alpha_ = 0.0;
 };

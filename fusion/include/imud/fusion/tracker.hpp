@@ -7,7 +7,9 @@
 //   → filter (integration and correction, chosen by name).
 // Initial orientation: TrackerConfig::initial_q_world_body when given, else from the first accepted
 // sample's accelerometer (tilt) and magnetometer (heading, magnetic north = +y); identity when that
-// sample has neither. kStatusInitializing is set for the first startup_s seconds (long enough for a
+// sample has neither. When the device rests from its first sample on, the orientation is set
+// again when rest is declared (from the averaged gravity), since until then the still unknown bias
+// was being integrated. kStatusInitializing is set for the first startup_s seconds (long enough for a
 // start-up rest to yield a bias) and while the filter is in its own start-up phase.
 
 #include "imud/fusion/axis_remap.hpp"
@@ -78,6 +80,7 @@ class Tracker {
   TrackerCounters counters_;
   bool initialized_ = false;
   bool remap_identity_ = true;
+  bool start_rest_done_ = false;  // the start-up rest (if any) has re-anchored the orientation
   std::int64_t first_timestamp_ns_ = 0;
   std::int64_t startup_ns_ = 0;
 };

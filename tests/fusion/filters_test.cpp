@@ -1,0 +1,208 @@
+// Filters on simulated scenarios with known truth and bias (analytic motion, seeded noise).
+#include "analytic_motion.hpp"
+
+#include "imud/fusion/complementary_filter.hpp"
+#include "imud/fusion/metrics.hpp"
+#include "imud/fusion/tracker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+namespace imud::fusion {
+namespace {
+using testing::angle_deg;
+using testing::SensorModel;
+using testing::TwoAxisMotion;
+
+constexpr double kRad2Deg = 180.0 / std::numbers::pi;
+
+struct RunStats {
+  double rms_total_deg = 0.0;
+  double rms_heading_deg = 0.0;
+  double rms_inclination_deg = 0.0;
+  double final_error_deg = 0.0;
+  Estimate last;
+};
+
+// Runs a tracker at `rate_hz` for `duration_s` over q(t) / ω(t); errors are taken over t ≥ score_from_s.
+RunStats run(Tracker& tracker, SensorModel& sensors, const std::function<Quat(double)>& q_of_t,
+             const std::function<Vec3(double)>& omega_of_t, double rate_hz, double duration_s,
+             double score_from_s,
+             const std::function<Vec3(double)>& kinetic_world = [](double) { return Vec3::Zero(); },
+             const std::function<void(double, ImuSample&)>& tamper = nullptr) {
+  RunStats st;
+  double sum_t = 0, sum_h = 0, sum_i = 0;
+  int n = 0;
+  const int steps = static_cast<int>(std::lround(duration_s * rate_hz));
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k / rate_hz;
+    ImuSample s = sensors.sample(std::llround(t * 1e9), q_of_t(t), omega_of_t(t), kinetic_world(t));
+    if (tamper) tamper(t, s);
+    const auto e = tracker.update(s);
+    if (!e) continue;
+    st.last = *e;
+    if (t >= score_from_s) {
+      const OrientationError err = orientation_error(e->q_world_body, q_of_t(t));
+      sum_t += err.total_rad * err.total_rad;
+      sum_h += err.heading_rad * err.heading_rad;
+      sum_i += err.inclination_rad * err.inclination_rad;
+      ++n;
+    }
+  }
+  st.rms_total_deg = std::sqrt(sum_t / n) * kRad2Deg;
+  st.rms_heading_deg = std::sqrt(sum_h / n) * kRad2Deg;
+  st.rms_inclination_deg = std::sqrt(sum_i / n) * kRad2Deg;
+  st.final_error_deg = angle_deg(st.last.q_world_body, q_of_t(steps / rate_hz));
+  return st;
+}
+
+// The motion starts after `rest_s` of rest at q(0) (the start-up rest in which the bias is learnt).
+struct DelayedMotion {
+  TwoAxisMotion motion;
+  double rest_s = 3.0;
+  double scale = 0.4;  // slows the motion to ~2 rad/s peaks, a hand-held movement
+  Quat q(double t) const { return motion.q_world_body(t < rest_s ? 0.0 : scale * (t - rest_s)); }
+  Vec3 w(double t) const {
+    if (t < rest_s) return Vec3::Zero();
+    return scale * motion.omega_body_rad_s(scale * (t - rest_s));
+  }
+};
+
+SensorModel realistic_sensors(std::uint64_t seed) {
+  SensorModel m;
+  m.gyro_bias_rad_s = Vec3(0.01, -0.015, 0.008);  // ~0.6-0.9 °/s per axis
+  m.gyro_noise_rad_s = 0.004;
+  m.accel_noise_m_s2 = 0.05;
+  m.mag_noise_uT = 0.5;
+  m.rng.seed(seed);
+  return m;
+}
+
+TEST(GyroFilter, LearnsBiasAtStartupRestAndIntegrates) {
+  const DelayedMotion dm;
+  SensorModel sensors = realistic_sensors(1);
+  TrackerConfig c;
+  c.filter = "gyro";
+  c.initial_q_world_body = dm.q(0.0);  // isolates integration from the noisy first reading
+  Tracker t(c);
+  const RunStats st = run(t, sensors, [&](double s) { return dm.q(s); }, [&](double s) { return dm.w(s); },
+                          200.0, 23.0, 3.0);
+  // The rest mean of 1.5 s of 200 Hz noise at 0.004 rad/s: σ ≈ 0.0002 rad/s per axis.
+  EXPECT_LT((st.last.gyro_bias_rad_s - sensors.gyro_bias_rad_s).norm(), 0.001)
+      << st.last.gyro_bias_rad_s.transpose() << " rest samples " << t.counters().rest_samples;
+  // Residual bias over 20 s drifts a few hundredths of a degree; noise random-walks a little more.
+  EXPECT_LT(st.final_error_deg, 1.0) << st.last.gyro_bias_rad_s.transpose() << " rest samples " << t.counters().rest_samples;
+  EXPECT_GT(t.counters().rest_samples, 200u);
+}
+
+TEST(GyroFilter, WithoutRestTheBiasDrifts) {
+  // The same motion with no rest at the start: the bias is never learnt and q drifts at ~1°/s.
+  DelayedMotion dm;
+  dm.rest_s = 0.0;
+  SensorModel sensors = realistic_sensors(2);
+  TrackerConfig c;
+  c.filter = "gyro";
+  Tracker t(c);
+  const RunStats st = run(t, sensors, [&](double s) { return dm.q(s); }, [&](double s) { return dm.w(s); },
+                          200.0, 20.0, 0.0);
+  EXPECT_GT(st.final_error_deg, 5.0);
+  EXPECT_EQ(t.counters().rest_samples, 0u);
+}
+
+TEST(ComplementaryFilter, TracksMotionWithBiasAndNoise9D) {
+  const DelayedMotion dm;
+  SensorModel sensors = realistic_sensors(3);
+  Tracker t(TrackerConfig{});
+  const RunStats st = run(t, sensors, [&](double s) { return dm.q(s); }, [&](double s) { return dm.w(s); },
+                          200.0, 63.0, 3.0);
+  EXPECT_LT(st.rms_inclination_deg, 0.5);
+  EXPECT_LT(st.rms_heading_deg, 1.0);
+  EXPECT_EQ(t.counters().mag_disturbed, 0u);
+}
+
+TEST(ComplementaryFilter, ConvergesFromAWrongInitialOrientation) {
+  // Given a 40° wrong start, gravity and the magnetometer pull it to the truth.
+  const Quat truth(Eigen::AngleAxisd(0.5, Vec3(1, -2, 0.5).normalized()));
+  SensorModel sensors = realistic_sensors(4);
+  TrackerConfig c;
+  c.initial_q_world_body = Quat(Eigen::AngleAxisd(40.0 / kRad2Deg, Vec3(0.2, 1, 0.3).normalized())) * truth;
+  Tracker t(c);
+  const RunStats st = run(t, sensors, [&](double) { return truth; }, [](double) { return Vec3::Zero(); },
+                          100.0, 60.0, 50.0);
+  EXPECT_LT(st.rms_total_deg, 0.5);
+}
+
+TEST(ComplementaryFilter, Without6DMagnetometerHeadingIsFreeButInclinationHolds) {
+  const DelayedMotion dm;
+  SensorModel sensors = realistic_sensors(5);
+  sensors.with_mag = false;
+  Tracker t(TrackerConfig{});
+  const RunStats st = run(t, sensors, [&](double s) { return dm.q(s); }, [&](double s) { return dm.w(s); },
+                          200.0, 63.0, 3.0);
+  EXPECT_LT(st.rms_inclination_deg, 0.5);
+}
+
+TEST(ComplementaryFilter, MagnetometerNeverTiltsRollAndPitch) {
+  // No gravity correction; a magnetometer whose field is rotated 30° about a tilted axis after the
+  // start-up (checks off so it is used): heading may move, inclination must not.
+  ComplementaryParams p;
+  p.accel_gain_per_s = 0.0;
+  p.mag_gain_per_s = 2.0;
+  p.mag_norm_tolerance_uT.reset();
+  p.mag_dip_tolerance_rad.reset();
+  ComplementaryFilter f(p);
+  const Quat truth(Eigen::AngleAxisd(0.7, Vec3(0.3, 0.5, 0.8).normalized()));
+  f.initialize(truth);
+  const Vec3 m_world(0, 20, -44);
+  const Quat wrong_field(Eigen::AngleAxisd(0.5, Vec3(1, 1, 1).normalized()));
+  for (int k = 0; k < 2000; ++k) {
+    const Vec3 m_body = truth.conjugate() * (k < 200 ? m_world : Vec3(wrong_field * m_world));
+    FilterStep step;
+    step.dt_s = 0.01;
+    step.mag_uT = &m_body;
+    f.update(step);
+  }
+  const OrientationError e = orientation_error(f.q_world_body(), truth);
+  EXPECT_GT(e.heading_rad * kRad2Deg, 5.0);  // the field did pull the heading
+  EXPECT_LT(e.inclination_rad * kRad2Deg, 1e-9);
+}
+
+TEST(ComplementaryFilter, RejectsLinearAccelerationAndMagneticDisturbance) {
+  const DelayedMotion dm;
+  SensorModel sensors = realistic_sensors(6);
+  Tracker t(TrackerConfig{});
+  // 20–25 s: 6 m/s² of sideways kinetic acceleration; 30–40 s: a 40 µT magnet near the sensor.
+  auto kinetic = [](double s) -> Vec3 { return s >= 20 && s < 25 ? Vec3(6.0, 0, 0) : Vec3(Vec3::Zero()); };
+  auto magnet = [](double s, ImuSample& smp) {
+    if (s >= 30 && s < 40) *smp.mag_uT += Vec3(40, -10, 5);
+  };
+  const RunStats st = run(t, sensors, [&](double s) { return dm.q(s); }, [&](double s) { return dm.w(s); },
+                          200.0, 50.0, 3.0, kinetic, magnet);
+  EXPECT_GE(t.counters().accel_rejected, 5u * 200u * 9u / 10u);
+  EXPECT_GE(t.counters().mag_disturbed, 10u * 200u * 9u / 10u);
+  EXPECT_LT(st.rms_inclination_deg, 0.7);
+  EXPECT_LT(st.rms_heading_deg, 1.5);
+}
+
+TEST(ComplementaryFilter, StateRoundTrip) {
+  ComplementaryFilter a;
+  a.initialize(Quat(Eigen::AngleAxisd(0.3, Vec3::UnitY())));
+  const Vec3 accel(1.0, 0.5, 9.7);
+  for (int k = 0; k < 50; ++k) {
+    FilterStep step;
+    step.dt_s = 0.01;
+    step.omega_body_rad_s = Vec3(0.1, 0.2, -0.1);
+    step.accel_m_s2 = &accel;
+    a.update(step);
+  }
+  ComplementaryFilter b;
+  b.set_state(a.state());
+  EXPECT_EQ(b.q_world_body().coeffs(), a.q_world_body().coeffs());
+  EXPECT_EQ(b.state().time_since_start_s, a.state().time_since_start_s);
+}
+
+}  // namespace
+}  // namespace imud::fusion
