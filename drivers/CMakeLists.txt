@@ -2,6 +2,7 @@ add_library(imud_drivers
   src/device_uri.cpp
   src/replay_source.cpp
   src/open_source.cpp
+  src/sim_source.cpp
 )
 add_library(imud::drivers ALIAS imud_drivers)
 target_include_directories(imud_drivers PUBLIC include)
