@@ -209,3 +209,14 @@ TEST(Scenario, FileErrorsNameTheFile) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Scenario, ExampleFilesInTheRepositoryParse) {
+  for (const char* name : {"quiz.toml", "spin_in_place.toml"}) {
+    const std::string path = std::string(IMUD_SOURCE_DIR) + "/sim/scenarios/" + name;
+    EXPECT_NO_THROW(imud::sim::load_scenario_file(path)) << path;
+  }
+}
+
+}  // namespace
