@@ -112,6 +112,8 @@ bool ClientSession::wants_device(const std::string& path) const { return !policy
 void ClientSession::offer(std::size_t device, const Report& report, ReportLines& lines) {
   if (closed_ || !policy_.streaming()) return;
   if (!report.estimate && !policy_.imu) return;
+  if (policy_.device && (device >= server_.devices().size() || server_.devices()[device].path != *policy_.device))
+    return;
   if (policy_.rate_hz > 0 && device < next_due_ns_.size()) {
     // Decimate in sample time, so a replay at any speed keeps the same reports, and the average
     // rate is exactly the one asked for (the due time advances by whole intervals).

@@ -17,7 +17,7 @@
 namespace imud::daemon {
 
 /// The device imud runs when none is configured, so a new user sees something move at once.
-inline constexpr std::string_view kDefaultDeviceUri = "sim:default";
+inline constexpr std::string_view kDefaultDeviceUri = "sim:turntable";
 
 struct DeviceConfig {
   std::string uri;

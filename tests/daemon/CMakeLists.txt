@@ -1,0 +1,7 @@
+imud_add_test_suite(imud_daemon_tests
+  gpsd_protocol_test.cpp
+  report_test.cpp
+  config_test.cpp
+  server_test.cpp
+)
+target_link_libraries(imud_daemon_tests PRIVATE imud_daemon_core)

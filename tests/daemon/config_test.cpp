@@ -1,0 +1,119 @@
+#include "config.hpp"
+
+#include <gtest/gtest.h>
+
+namespace imud::daemon {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_config(text, "imud.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Config, FullExampleParses) {
+  const auto c = parse_config(R"(
+log_level = "debug"
+listen = ["127.0.0.1:3000", "[::1]:3001"]
+[record]
+dir = "/tmp/rec"
+[clients]
+queue_limit = 64
+send_buffer_bytes = 65536
+[[device]]
+uri = "replay:a.csv?speed=max"
+name = "left"
+filter = "gyro"
+integrator = "exponential"
+axis_remap = "x,-z,y"
+initial_q_world_body = [1, 0, 0, 0]
+gap_threshold_s = 0.2
+[device.complementary]
+accel_gain_per_s = 1.5
+integral_gain_per_s2 = 0.01
+[device.rest]
+min_duration_s = 0.5
+[[device]]
+uri = "sim:default"
+)", "imud.toml");
+  EXPECT_EQ(c.log_level, "debug");
+  ASSERT_EQ(c.server.listen.size(), 2u);
+  EXPECT_EQ(c.server.listen[0].port, 3000);
+  EXPECT_EQ(c.server.listen[1].host, "::1");
+  EXPECT_EQ(c.record_dir, "/tmp/rec");
+  EXPECT_EQ(c.server.client_queue_limit, 64u);
+  EXPECT_EQ(c.server.client_send_buffer_bytes, 65536);
+  ASSERT_EQ(c.devices.size(), 2u);
+  EXPECT_EQ(c.devices[0].name, "left");
+  EXPECT_EQ(c.devices[0].tracker.filter, "gyro");
+  EXPECT_EQ(c.devices[0].tracker.integrator, fusion::IntegratorKind::exponential);
+  EXPECT_EQ(c.devices[0].tracker.axis_remap.text(), "x,-z,y");
+  EXPECT_DOUBLE_EQ(c.devices[0].tracker.gap_threshold_s, 0.2);
+  EXPECT_DOUBLE_EQ(c.devices[0].tracker.complementary.accel_gain_per_s, 1.5);
+  EXPECT_EQ(c.devices[0].tracker.complementary.integral_gain_per_s2, 0.01);
+  EXPECT_DOUBLE_EQ(c.devices[0].tracker.rest.min_duration_s, 0.5);
+  ASSERT_TRUE(c.devices[0].tracker.initial_q_world_body);
+  EXPECT_EQ(c.devices[1].tracker.filter, "complementary");
+  EXPECT_EQ(device_paths(c.devices), (std::vector<std::string>{"left", "sim:default"}));
+}
+
+TEST(Config, EmptyFileGivesDefaults) {
+  const auto c = parse_config("", "imud.toml");
+  EXPECT_TRUE(c.devices.empty());
+  ASSERT_EQ(c.server.listen.size(), 1u);
+  EXPECT_EQ(c.server.listen[0].host, "127.0.0.1");
+  EXPECT_EQ(c.server.listen[0].port, kDefaultPort);
+}
+
+TEST(Config, SyntaxErrorNamesFileLineAndColumn) {
+  const std::string e = error_of("log_level = \"info\"\n[[device]\nuri = 1\n");
+  EXPECT_EQ(e.rfind("imud.toml:2:", 0), 0u) << e;
+}
+
+TEST(Config, SemanticErrorsNameFileLineAndKey) {
+  EXPECT_EQ(error_of("\n[[device]]\nuri = \"sim:x\"\nfilter = \"kalman\"\n"),
+            "imud.toml:4:10: device[0].filter: unknown filter 'kalman' (known: complementary, gyro)");
+  EXPECT_NE(error_of("[[device]]\nuri = \"sim:x\"\naxis_remap = \"x,x,y\"\n").find("imud.toml:3:14: device[0].axis_remap"),
+            std::string::npos);
+  EXPECT_NE(error_of("listen = \"localhost\"\n").find("imud.toml:1:10: listen: expected HOST:PORT"), std::string::npos);
+  EXPECT_NE(error_of("[[device]]\nname = \"a\"\n").find("device[0].uri: missing"), std::string::npos);
+  EXPECT_NE(error_of("[[device]]\nuri = \"sim:x\"\nfliter = \"gyro\"\n").find("imud.toml:3:1: device[0].fliter: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of("[clients]\nqueue_limit = 0\n").find("imud.toml:2:15: clients.queue_limit: must be in"),
+            std::string::npos);
+  EXPECT_NE(error_of("log_level = \"loud\"\n").find("imud.toml:1:13: log_level"), std::string::npos);
+  EXPECT_NE(error_of("[[device]]\nuri = \"sim:x\"\n[device.complementary]\naccel_gain_per_s = -1\n")
+                .find("imud.toml:4:20: device[0].complementary.accel_gain_per_s: must be >= 0"),
+            std::string::npos);
+}
+
+TEST(Config, MissingFileSaysSo) {
+  try {
+    load_config_file("/nonexistent/imud.toml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/imud.toml: cannot read the config file");
+  }
+}
+
+TEST(Config, DuplicatePathsAreMadeUnique) {
+  std::vector<DeviceConfig> d(3);
+  d[0].uri = d[1].uri = "sim:default";
+  d[2].uri = "replay:x";
+  EXPECT_EQ(device_paths(d), (std::vector<std::string>{"sim:default", "sim:default#2", "replay:x"}));
+}
+
+TEST(ListenAddress, Parses) {
+  EXPECT_EQ(parse_listen_address("0.0.0.0:2948")->host, "0.0.0.0");
+  EXPECT_EQ(parse_listen_address("[::1]:0")->port, 0);
+  EXPECT_FALSE(parse_listen_address("localhost"));
+  EXPECT_FALSE(parse_listen_address("::1:80"));
+  EXPECT_FALSE(parse_listen_address("host:70000"));
+  EXPECT_EQ(parse_listen_address("[::1]:5")->text(), "[::1]:5");
+}
+
+}  // namespace
+}  // namespace imud::daemon

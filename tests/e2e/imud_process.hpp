@@ -1,0 +1,72 @@
+#pragma once
+// Test helpers: a scratch directory, generated EuRoC CSV files, and the real imud binary as a child
+// process whose log goes to a file the test can search.
+
+#include "tcp_client.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace imud::e2e {
+
+using json = nlohmann::json;
+using namespace std::chrono_literals;
+
+/// A fresh directory under the system temp dir, removed at the end.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& tag);
+  ~ScratchDir();
+  const std::filesystem::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// Writes `count` samples at `rate_hz` of a slow wobble (gyro, accel near 1 g, and a magnetometer).
+void write_motion_csv(const std::string& path, int count, double rate_hz);
+void write_text(const std::string& path, const std::string& text);
+std::string read_text(const std::string& path);
+/// Non-comment, non-empty lines.
+std::vector<std::string> data_lines(const std::string& path);
+
+class ImudProcess {
+ public:
+  /// Starts imud with `args`, stdout and stderr into `log_path`.
+  ImudProcess(std::vector<std::string> args, std::string log_path);
+  ~ImudProcess();  // SIGKILL if still running
+
+  /// Waits for "listening on HOST:PORT" in the log; returns the port (0 when it did not appear).
+  std::uint16_t wait_for_port(std::chrono::milliseconds timeout = 60s);
+  /// Waits until the log contains `text`.
+  bool wait_for_log(const std::string& text, std::chrono::milliseconds timeout = 60s);
+  std::string log() const;
+  void signal(int sig);
+  /// Waits for the process to exit; returns its exit code, or nullopt on timeout or a signal death.
+  std::optional<int> wait_exit(std::chrono::milliseconds timeout = 60s);
+
+ private:
+  int pid_ = -1;
+  std::string log_path_;
+};
+
+std::string imud_binary();
+
+/// A connected client that has read the VERSION banner.
+struct Client {
+  daemon::TcpLineClient tcp;
+  explicit Client(std::uint16_t port);
+  void send(const std::string& request) { tcp.send(request); }
+  /// Next JSON object; fails the test (returns null) on timeout.
+  json next(std::chrono::milliseconds timeout = 30s);
+  /// Next object of class `cls`, skipping others.
+  json next_of(const std::string& cls, std::chrono::milliseconds timeout = 30s);
+};
+
+}  // namespace imud::e2e
