@@ -36,3 +36,7 @@ add_executable(imud
 )
 target_link_libraries(imud PRIVATE imud_daemon_core imud::drivers imud::sim imud::fusion CLI11::CLI11 spdlog::spdlog)
 imud_target_defaults(imud)
+
+# Client-side measurement tool (latency, rates); not installed.
+add_executable(imud_probe tools/imud_probe.cpp)
+imud_target_defaults(imud_probe)

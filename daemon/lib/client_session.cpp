@@ -161,6 +161,7 @@ void ClientSession::write_queued() {
     }
     self->queue_.erase(self->queue_.begin(), self->queue_.begin() + static_cast<std::ptrdiff_t>(self->in_flight_));
     self->in_flight_ = 0;
+    self->server_.update_backlog();
     if (self->queue_.empty())
       self->writing_ = false;
     else

@@ -40,6 +40,7 @@ class ClientSession : public std::enable_shared_from_this<ClientSession> {
   void announce_device(const DeviceInfo& device);
   void close();
   const std::string& peer() const { return peer_; }
+  std::size_t queued() const { return queue_.size(); }
 
  private:
   void read();

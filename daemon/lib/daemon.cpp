@@ -11,6 +11,7 @@
 
 #include <csignal>
 #include <memory>
+#include <thread>
 #include <vector>
 
 namespace imud::daemon {
@@ -75,10 +76,35 @@ int run_daemon(const DaemonConfig& config) {
     sinks.on_device = [&io, srv, i](const DeviceInfo& info) {
       asio::post(io, [srv, i, info] { srv->set_device(i, info); });
     };
-    sinks.on_report = [&io, srv, i, recorder](std::shared_ptr<const Report> report) {
+    auto in_flight = std::make_shared<std::atomic<std::size_t>>(0);  // posted, not yet published
+    sinks.on_report = [&io, srv, i, recorder, in_flight](std::shared_ptr<const Report> report) {
       if (recorder) recorder->write(report->sample, report->estimate);
-      asio::post(io, [srv, i, report = std::move(report)]() mutable { srv->publish(i, std::move(report)); });
+      in_flight->fetch_add(1, std::memory_order_relaxed);
+      asio::post(io, [srv, i, in_flight, report = std::move(report)]() mutable {
+        in_flight->fetch_sub(1, std::memory_order_relaxed);
+        srv->publish(i, std::move(report));
+      });
     };
+    const auto uri = drivers::parse_device_uri(config.devices[i].uri);
+    if (uri.param("speed") == "max") {
+      // As fast as possible, but not faster than the event loop and the clients that read: wait
+      // while the loop or a client queue is half full, at most 2 s per sample.
+      const std::size_t limit = std::max<std::size_t>(config.server.client_queue_limit / 2, 1);
+      // After one wait that gave up (a client that stopped reading), do not wait again until the
+      // backlog is back under the limit: that client then fills its queue and is dropped.
+      sinks.wait_for_room = [srv, in_flight, limit, gave_up = false](const std::atomic<bool>& stop) mutable {
+        auto full = [&] { return in_flight->load(std::memory_order_relaxed) > 256 || srv->backlog() > limit; };
+        if (!full()) {
+          gave_up = false;
+          return;
+        }
+        if (gave_up) return;
+        const auto give_up_at = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+        while (full() && !stop && std::chrono::steady_clock::now() < give_up_at)
+          std::this_thread::sleep_for(std::chrono::microseconds(200));
+        gave_up = full();
+      };
+    }
     runners.push_back(
         std::make_unique<DeviceRunner>(paths[i], std::move(sources[i]), config.devices[i].tracker, std::move(sinks)));
   }

@@ -53,6 +53,7 @@ void DeviceRunner::run() {
   auto last_drop_log = std::chrono::steady_clock::time_point{};
   try {
     while (!stop_) {
+      if (sinks_.wait_for_room) sinks_.wait_for_room(stop_);
       fusion::ImuSample sample;
       const auto status = source_->read(sample, kReadTimeout);
       if (status == drivers::ReadStatus::timeout) continue;

@@ -21,6 +21,9 @@ struct RunnerSinks {
   std::function<void(const DeviceInfo&)> on_device;
   /// Every sample read, with the tracker's estimate when it accepted it. Reader thread.
   std::function<void(std::shared_ptr<const Report>)> on_report;
+  /// Only for sources that are not real time: returns when the publisher has room for more
+  /// (it may give up waiting, and then a client that stopped reading gets dropped). Empty: never wait.
+  std::function<void(const std::atomic<bool>& stop)> wait_for_room;
 };
 
 /// Wall-clock time of a sample: device timestamps that already look like Unix time (after

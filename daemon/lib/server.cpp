@@ -78,6 +78,13 @@ void Server::publish(std::size_t device, std::shared_ptr<const Report> report) {
   // A session may drop itself while offered a line, so iterate over a copy.
   const std::vector<std::shared_ptr<ClientSession>> sessions(sessions_.begin(), sessions_.end());
   for (const auto& s : sessions) s->offer(device, *report, lines);
+  update_backlog();
+}
+
+void Server::update_backlog() {
+  std::size_t deepest = 0;
+  for (const auto& s : sessions_) deepest = std::max(deepest, s->queued());
+  backlog_.store(deepest, std::memory_order_relaxed);
 }
 
 void Server::set_device(std::size_t device, DeviceInfo info) {
@@ -92,6 +99,7 @@ void Server::session_closed(const std::shared_ptr<ClientSession>& session, bool 
   if (sessions_.erase(session) == 0) return;
   session->close();
   stats_.clients_now = sessions_.size();
+  update_backlog();
   if (slow) {
     ++stats_.clients_dropped_slow;
     daemon_log()->warn("client {} dropped: not reading, {} lines queued ({} dropped so far)", session->peer(),

@@ -11,6 +11,7 @@
 
 #include <asio.hpp>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <set>
@@ -53,6 +54,12 @@ class Server {
   void stop();
   const ServerStats& stats() const { return stats_; }
 
+  /// The longest client queue, readable from any thread: a source that is not real time (a replay
+  /// at speed=max) waits while it is long, so a client reading at full rate paces the replay
+  /// instead of being dropped.
+  std::size_t backlog() const { return backlog_.load(std::memory_order_relaxed); }
+  void update_backlog();
+
   // For sessions.
   const std::vector<DeviceInfo>& devices() const { return devices_; }
   std::vector<std::shared_ptr<const Report>> latest_reports() const { return latest_; }
@@ -70,6 +77,7 @@ class Server {
   std::vector<std::shared_ptr<const Report>> latest_;
   ServerStats stats_;
   bool stopped_ = false;
+  std::atomic<std::size_t> backlog_{0};
 };
 
 }  // namespace imud::daemon
