@@ -34,6 +34,8 @@ struct FuseOptions {
   std::optional<double> accel_gain;
   std::optional<double> mag_gain;
   std::optional<double> integral_gain;
+  std::optional<double> accel_rejection;
+  std::optional<double> accel_lowpass;
 };
 
 /// "w,x,y,z" → quaternion (normalized); nullopt when malformed or zero.
@@ -83,6 +85,14 @@ int run_fuse(const FuseOptions& o) {
   if (o.accel_gain) config.complementary.accel_gain_per_s = *o.accel_gain;
   if (o.mag_gain) config.complementary.mag_gain_per_s = *o.mag_gain;
   if (o.integral_gain) config.complementary.integral_gain_per_s2 = *o.integral_gain;
+  if (o.accel_rejection) {
+    if (*o.accel_rejection > 0) config.complementary.accel_rejection_m_s2 = *o.accel_rejection;
+    else config.complementary.accel_rejection_m_s2.reset();
+  }
+  if (o.accel_lowpass) {
+    if (*o.accel_lowpass > 0) config.complementary.accel_lowpass_tau_s = *o.accel_lowpass;
+    else config.complementary.accel_lowpass_tau_s.reset();
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
   fusion::Tracker tracker(config);
@@ -159,6 +169,10 @@ void add_fuse_command(CLI::App& app) {
   cmd->add_option("--accel-gain", opts->accel_gain, "complementary: gravity gain [1/s]");
   cmd->add_option("--mag-gain", opts->mag_gain, "complementary: heading gain [1/s]");
   cmd->add_option("--integral-gain", opts->integral_gain, "complementary: integral gain [1/s^2]");
+  cmd->add_option("--accel-rejection", opts->accel_rejection,
+                  "complementary: reject |‖a‖ − g| above this [m/s^2]; 0: never reject");
+  cmd->add_option("--accel-lowpass", opts->accel_lowpass,
+                  "complementary: world-frame accelerometer low-pass [s]; 0: off");
   cmd->callback([opts] {
     try {
       exit_code() = run_fuse(*opts);

@@ -81,7 +81,25 @@ void ComplementaryFilter::update(const FilterStep& step) {
     const Vec3& a = *step.accel_m_s2;
     const double n2 = a.squaredNorm();
     if (n2 >= accel_norm_low2_ && n2 <= accel_norm_high2_ && n2 > 0.0) {
-      error_accel = (a / std::sqrt(n2)).cross(up_body);
+      if (params_.accel_lowpass_tau_s) {
+        const Vec3 a_world = q * a;
+        if (!s.has_accel_lp || in_startup) {
+          // Raw readings during start-up: the low-pass would otherwise remember the wrong start.
+          s.accel_world_lp_m_s2 = a_world;
+          s.has_accel_lp = true;
+        } else {
+          if (step.dt_s != cached_dt_s_) {
+            cached_dt_s_ = step.dt_s;
+            cached_alpha_ = -std::expm1(-step.dt_s / *params_.accel_lowpass_tau_s);
+          }
+          s.accel_world_lp_m_s2 += cached_alpha_ * (a_world - s.accel_world_lp_m_s2);
+        }
+        // e = â × v̂ in the body is R⁻¹ (R â × ẑ); with the filtered world reading for R â.
+        const Vec3 lp = s.accel_world_lp_m_s2.normalized();
+        error_accel = q.conjugate() * Vec3(lp.y(), -lp.x(), 0.0);
+      } else {
+        error_accel = (a / std::sqrt(n2)).cross(up_body);
+      }
       accel_used = true;
     } else {
       status_ |= kStatusAccelRejected;

@@ -131,7 +131,7 @@ TEST(ComplementaryFilter, ConvergesFromAWrongInitialOrientation) {
   c.initial_q_world_body = Quat(Eigen::AngleAxisd(40.0 / kRad2Deg, Vec3(0.2, 1, 0.3).normalized())) * truth;
   Tracker t(c);
   const RunStats st = run(t, sensors, [&](double) { return truth; }, [](double) { return Vec3::Zero(); },
-                          100.0, 60.0, 50.0);
+                          100.0, 200.0, 190.0);  // heading τ ≈ 33 s by default
   EXPECT_LT(st.rms_total_deg, 0.5);
 }
 
@@ -173,7 +173,9 @@ TEST(ComplementaryFilter, MagnetometerNeverTiltsRollAndPitch) {
 TEST(ComplementaryFilter, RejectsLinearAccelerationAndMagneticDisturbance) {
   const DelayedMotion dm;
   SensorModel sensors = realistic_sensors(6);
-  Tracker t(TrackerConfig{});
+  TrackerConfig c;
+  c.complementary.accel_rejection_m_s2 = 1.0;
+  Tracker t(c);
   // 20–25 s: 6 m/s² of sideways kinetic acceleration; 30–40 s: a 40 µT magnet near the sensor.
   auto kinetic = [](double s) -> Vec3 { return s >= 20 && s < 25 ? Vec3(6.0, 0, 0) : Vec3(Vec3::Zero()); };
   auto magnet = [](double s, ImuSample& smp) {

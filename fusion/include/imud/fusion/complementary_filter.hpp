@@ -8,8 +8,8 @@
 // body, so the magnetometer can never tilt roll and pitch.
 // Correction: ω = ω_gyro + k_P (e_g + e_m) + b_I with b_I' = k_I (e_g + e_m) (clamped), i.e. the
 // integral term is a slowly adapting bias correction; the tracker reports it within gyro_bias.
-// Rejection: an accelerometer whose norm is off 1 g by more than the tolerance is not used (kinetic
-// acceleration, tapping); a magnetometer whose norm or dip angle is off the reference is not used
+// Kinetic acceleration: the accelerometer is low-passed in the world frame, where gravity is fixed
+// (accel_lowpass_tau_s); optionally, readings whose norm is off 1 g are rejected. A magnetometer whose norm or dip angle is off the reference is not used
 // (the reference is the field seen during the start-up phase). A field that stays "disturbed" for
 // mag_reacquire_s becomes the new reference (the disturbance is the environment now).
 // Start-up: for startup_s after initialize() or a gap the proportional gains are multiplied by
@@ -24,16 +24,24 @@ namespace imud::fusion {
 
 struct ComplementaryParams {
   /// Gravity proportional gain k_P [1/s]: the inverse time constant of tilt correction.
-  /// Default 0.5 (τ = 2 s); range ≥ 0.
+  /// Default 0.5 (τ = 2 s; tuned on BROAD, flat between 0.3 and 1); range ≥ 0.
   double accel_gain_per_s = 0.5;
-  /// Heading proportional gain [1/s]; default 0.1 (τ = 10 s); range ≥ 0.
-  double mag_gain_per_s = 0.1;
+  /// Heading proportional gain [1/s]; default 0.03 (τ ≈ 33 s: indoor fields are disturbed often,
+  /// and the gyro holds heading well over that time; tuned on BROAD); range ≥ 0.
+  double mag_gain_per_s = 0.03;
   /// Integral gain k_I [1/s²] (bias correction); off by default; range ≥ 0.
   std::optional<double> integral_gain_per_s2;
   /// Clamp of the integral term per axis [rad/s]; default 0.035 (2°/s).
   double integral_limit_rad_s = 0.035;
-  /// Accelerometer used only when | ‖a‖ − g | ≤ this [m/s²]; default 1.0; nullopt: always used.
-  std::optional<double> accel_rejection_m_s2 = 1.0;
+  /// Low-pass time constant of the accelerometer in the world frame [s]: each reading is rotated
+  /// into the world with the current q and filtered there, so kinetic accelerations that average
+  /// out over τ (shaking, back-and-forth translation) cancel, while gravity, fixed in the world,
+  /// passes (VQF's idea). Default 3; nullopt: raw readings.
+  std::optional<double> accel_lowpass_tau_s = 3.0;
+  /// Accelerometer used only when | ‖a‖ − g | ≤ this [m/s²]. Off by default: with the world-frame
+  /// low-pass, rejecting readings made every BROAD trial worse (the filtered gravity then misses
+  /// the samples of fast motion and is biased toward the slow ones).
+  std::optional<double> accel_rejection_m_s2;
   /// Magnetometer used only when | ‖m‖ − reference | ≤ this [µT]; default 8; nullopt: no check.
   std::optional<double> mag_norm_tolerance_uT = 8.0;
   /// …and | dip − reference dip | ≤ this [rad]; default 0.15 (8.6°); nullopt: no check.
@@ -52,6 +60,8 @@ struct ComplementaryParams {
 struct ComplementaryState {
   Quat q_world_body = Quat::Identity();
   Vec3 integral_rad_s = Vec3::Zero();    // b_I, added to the rate
+  Vec3 accel_world_lp_m_s2 = Vec3::Zero();  // low-passed accelerometer in the world frame
+  bool has_accel_lp = false;
   double time_since_start_s = 0.0;       // since initialize() or the last gap
   bool has_mag_reference = false;
   double mag_reference_norm_uT = 0.0;
@@ -85,6 +95,8 @@ class ComplementaryFilter final : public OrientationFilter {
   double accel_norm_low2_ = 0.0;
   double accel_norm_high2_ = 0.0;
   double integral_gain_per_s2_ = 0.0;
+  double cached_dt_s_ = -1.0;  // the low-pass coefficient is recomputed only when dt changes
+  double cached_alpha_ = 1.0;
 
   ComplementaryState state_;
   Integrator integrator_;
