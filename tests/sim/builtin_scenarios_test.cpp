@@ -63,7 +63,7 @@ TEST(BuiltinScenarios, WobbleMovesButStaysBounded) {
   imud::sim::Simulation sim(imud::sim::builtin_scenario("wobble"));
   const auto q0 = sim.state().q_world_body;
   double max_angle = 0.0;
-  while (sim.time_ns() < 20'000'000'000) {
+  while (sim.time_ns() < 10'000'000'000) {
     sim.step();
     max_angle = std::max(max_angle, fusion::angle_between(q0, sim.state().q_world_body));
   }

@@ -140,8 +140,8 @@ double min_axis_alignment(int axis) {
   s.L_world_kg_m2_s = body.angular_momentum_world(s.q_world_body, omega_body);
   const Vec3 a0 = Vec3::Unit(axis);
   double min_dot = 1.0;
-  for (int n = 0; n < 20'000; ++n) {
-    s = imud::sim::integrate_step(IntegratorMethod::rk4, body, s, n * 1'000'000LL, 1'000'000, kNoWrench);
+  for (int n = 0; n < 10'000; ++n) {  // 2 ms steps: h|ω| = 4e-3 keeps RK4 far inside its accuracy
+    s = imud::sim::integrate_step(IntegratorMethod::rk4, body, s, n * 2'000'000LL, 2'000'000, kNoWrench);
     min_dot = std::min(min_dot, (fusion::to_matrix(s.q_world_body) * a0).dot(a0));
   }
   return min_dot;
