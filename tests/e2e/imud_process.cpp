@@ -9,7 +9,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -96,12 +95,17 @@ bool ImudProcess::wait_for_log(const std::string& text, std::chrono::millisecond
 
 std::uint16_t ImudProcess::wait_for_port(std::chrono::milliseconds timeout) {
   // The whole line, newline included: the log may be read while the line is half written.
-  const std::regex re("listening on [^ ]+:([0-9]+)\n");
+  // (Plain string search: std::regex trips a false -Wmaybe-uninitialized in g++ 12 with ASan.)
+  const std::string marker = "listening on ";
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
-    std::smatch m;
     const std::string text = log();
-    if (std::regex_search(text, m, re)) return static_cast<std::uint16_t>(std::stoi(m[1]));
+    const auto at = text.find(marker);
+    const auto eol = at == std::string::npos ? std::string::npos : text.find('\n', at);
+    if (eol != std::string::npos) {
+      const auto colon = text.rfind(':', eol);
+      if (colon != std::string::npos && colon > at) return static_cast<std::uint16_t>(std::stoi(text.substr(colon + 1)));
+    }
     std::this_thread::sleep_for(20ms);
   }
   return 0;
