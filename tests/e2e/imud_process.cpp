@@ -58,7 +58,7 @@ std::vector<std::string> data_lines(const std::string& path) {
   return out;
 }
 
-std::string imud_binary() { return std::string(IMUD_BINARY_DIR) + "/daemon/imud"; }
+std::string imud_binary() { return (fs::path(IMUD_BINARY_DIR) / "daemon" / "imud").string(); }
 
 ImudProcess::ImudProcess(std::vector<std::string> args, std::string log_path) : log_path_(std::move(log_path)) {
   args.insert(args.begin(), imud_binary());
