@@ -3,6 +3,23 @@ add_library(imud_drivers
   src/replay_source.cpp
   src/open_source.cpp
   src/sim_source.cpp
+  # Serial protocols: one folder each (framer, pure decoder, assembler, encoder).
+  src/tick_unwrapper.cpp
+  src/host_time_smoother.cpp
+  src/protocol.cpp
+  src/protocol_detector.cpp
+  src/witmotion/framer.cpp
+  src/witmotion/decoder.cpp
+  src/witmotion/assembler.cpp
+  src/witmotion/encoder.cpp
+  src/mavlink/framer.cpp
+  src/mavlink/decoder.cpp
+  src/mavlink/assembler.cpp
+  src/mavlink/encoder.cpp
+  src/ximu3/framer.cpp
+  src/ximu3/decoder.cpp
+  src/ximu3/assembler.cpp
+  src/ximu3/encoder.cpp
 )
 add_library(imud::drivers ALIAS imud_drivers)
 target_include_directories(imud_drivers PUBLIC include)

@@ -9,7 +9,7 @@ function(imud_add_test_suite name)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(suite fusion formats sim)
+foreach(suite fusion formats sim serial)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)  # TEMP while suites are written
     add_subdirectory(${suite})
   endif()

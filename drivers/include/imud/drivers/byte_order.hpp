@@ -1,0 +1,46 @@
+#pragma once
+// Little-endian field access for wire formats. Every decoder reads fields through these (never by
+// casting a buffer to a struct), after checking the length, so alignment, padding and host byte order
+// never matter.
+
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace imud::drivers {
+
+inline std::uint16_t read_u16_le(std::span<const std::uint8_t> b, std::size_t at) {
+  return static_cast<std::uint16_t>(b[at] | (b[at + 1] << 8));
+}
+inline std::int16_t read_i16_le(std::span<const std::uint8_t> b, std::size_t at) {
+  return static_cast<std::int16_t>(read_u16_le(b, at));
+}
+inline std::uint32_t read_u32_le(std::span<const std::uint8_t> b, std::size_t at) {
+  return static_cast<std::uint32_t>(b[at]) | (static_cast<std::uint32_t>(b[at + 1]) << 8) |
+         (static_cast<std::uint32_t>(b[at + 2]) << 16) | (static_cast<std::uint32_t>(b[at + 3]) << 24);
+}
+inline std::uint64_t read_u64_le(std::span<const std::uint8_t> b, std::size_t at) {
+  return static_cast<std::uint64_t>(read_u32_le(b, at)) | (static_cast<std::uint64_t>(read_u32_le(b, at + 4)) << 32);
+}
+inline float read_f32_le(std::span<const std::uint8_t> b, std::size_t at) {
+  return std::bit_cast<float>(read_u32_le(b, at));
+}
+
+inline void append_u16_le(std::vector<std::uint8_t>& out, std::uint16_t v) {
+  out.push_back(static_cast<std::uint8_t>(v & 0xFF));
+  out.push_back(static_cast<std::uint8_t>(v >> 8));
+}
+inline void append_i16_le(std::vector<std::uint8_t>& out, std::int16_t v) {
+  append_u16_le(out, static_cast<std::uint16_t>(v));
+}
+inline void append_u32_le(std::vector<std::uint8_t>& out, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>((v >> (8 * i)) & 0xFF));
+}
+inline void append_u64_le(std::vector<std::uint8_t>& out, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>((v >> (8 * i)) & 0xFF));
+}
+inline void append_f32_le(std::vector<std::uint8_t>& out, float v) { append_u32_le(out, std::bit_cast<std::uint32_t>(v)); }
+
+}  // namespace imud::drivers

@@ -1,0 +1,10 @@
+imud_add_test_suite(imud_serial_tests
+  framer_table_test.cpp
+  witmotion_test.cpp
+  mavlink_test.cpp
+  ximu3_test.cpp
+  tick_unwrapper_test.cpp
+  host_time_smoother_test.cpp
+  protocol_detector_test.cpp
+)
+target_link_libraries(imud_serial_tests PRIVATE imud::drivers)

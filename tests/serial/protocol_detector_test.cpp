@@ -1,0 +1,68 @@
+// protocol=auto on hand-built streams, and the per-protocol chains end to end in memory.
+
+#include "reference_frames.hpp"
+
+#include "imud/drivers/protocol_detector.hpp"
+
+#include <gtest/gtest.h>
+
+namespace imud::serial_test {
+namespace {
+
+using drivers::Protocol;
+using drivers::ProtocolDetector;
+
+Bytes repeat(const Bytes& b, int n) {
+  Bytes out;
+  for (int i = 0; i < n; ++i) out.insert(out.end(), b.begin(), b.end());
+  return out;
+}
+
+std::optional<Protocol> detect(const Bytes& stream) {
+  ProtocolDetector d;
+  return d.feed(stream, 0);
+}
+
+TEST(ProtocolDetector, RecognisesEachProtocolAfterGarbage) {
+  const Bytes garbage = {0x00, 0xFD, 0x55, 0x0A, 0x13, 0xC9, 0x0A};
+  EXPECT_EQ(detect(cat({garbage, repeat(cat({kWitAccel, kWitGyro}), 3)})), Protocol::witmotion);
+  EXPECT_EQ(detect(cat({garbage, repeat(mavlink_scaled_imu(), 3)})), Protocol::mavlink);
+  EXPECT_EQ(detect(cat({garbage, repeat(ximu3_ascii_inertial(), 3)})), Protocol::ximu3);
+  EXPECT_EQ(detect(cat({garbage, repeat(kXimu3BinaryInertial, 3)})), Protocol::ximu3);
+}
+
+TEST(ProtocolDetector, UndecidedOnTooFewFramesOrNoise) {
+  EXPECT_FALSE(detect(repeat(mavlink_scaled_imu(), 2)));
+  Bytes noise(2000);
+  for (std::size_t i = 0; i < noise.size(); ++i) noise[i] = static_cast<std::uint8_t>((i * 7919 + 13) % 251);
+  EXPECT_FALSE(detect(noise));
+}
+
+TEST(ProtocolDetector, FirstToThreeWinsAndKeepsItsSamples) {
+  // Two MAVLink frames, then WitMotion groups: WitMotion reaches three frames first.
+  const Bytes stream = cat({mavlink_scaled_imu(), mavlink_scaled_imu(), repeat(cat({kWitAccel, kWitGyro}), 4)});
+  ProtocolDetector d;
+  EXPECT_EQ(d.feed(stream, 42), Protocol::witmotion);
+  auto decoder = d.take_decoder();
+  ASSERT_TRUE(decoder);
+  int samples = 0;
+  fusion::ImuSample s;
+  while (decoder->next_sample(s)) ++samples;
+  EXPECT_EQ(samples, 4);  // 4 groups, the last closed at its learned end
+}
+
+TEST(SampleDecoder, MavlinkChainSplitAnywhere) {
+  auto decoder = drivers::make_sample_decoder(Protocol::mavlink);
+  const Bytes stream = cat({Bytes{0x01, 0x02}, mavlink_heartbeat(), mavlink_scaled_imu(), mavlink_scaled_imu()});
+  for (std::size_t i = 0; i < stream.size(); i += 5)
+    decoder->feed(std::span(stream).subspan(i, std::min<std::size_t>(5, stream.size() - i)), 1);
+  fusion::ImuSample s;
+  int samples = 0;
+  while (decoder->next_sample(s)) ++samples;
+  EXPECT_EQ(samples, 2);
+  EXPECT_EQ(decoder->counters().unsupported, 1U);  // the heartbeat
+  EXPECT_EQ(decoder->counters().valid_frames, 3U);
+}
+
+}  // namespace
+}  // namespace imud::serial_test
