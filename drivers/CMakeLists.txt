@@ -20,8 +20,13 @@ add_library(imud_drivers
   src/ximu3/decoder.cpp
   src/ximu3/assembler.cpp
   src/ximu3/encoder.cpp
+  # Serial transport and source.
+  src/serial_port.cpp
+  src/tty_port.cpp
+  src/pseudo_terminal.cpp
+  src/serial_source.cpp
 )
 add_library(imud::drivers ALIAS imud_drivers)
 target_include_directories(imud_drivers PUBLIC include)
-target_link_libraries(imud_drivers PUBLIC imud::fusion imud::sim imud::formats PRIVATE spdlog::spdlog)
+target_link_libraries(imud_drivers PUBLIC imud::fusion imud::sim imud::formats PRIVATE spdlog::spdlog PkgConfig::libserialport)
 imud_target_defaults(imud_drivers)

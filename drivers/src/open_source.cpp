@@ -1,6 +1,7 @@
 #include "imud/drivers/open_source.hpp"
 
 #include "imud/drivers/replay_source.hpp"
+#include "imud/drivers/serial_source.hpp"
 
 #if __has_include("imud/drivers/sim_source.hpp")
 #include "imud/drivers/sim_source.hpp"
@@ -31,7 +32,8 @@ std::unique_ptr<Source> open_source(const DeviceUri& uri) {
     throw std::invalid_argument("device '" + uri.text + "': the simulator source is not built into this imud");
 #endif
   }
-  if (uri.scheme == "serial" || uri.scheme == "hid")
+  if (uri.scheme == "serial") return make_serial_source(uri);
+  if (uri.scheme == "hid")
     throw std::invalid_argument("device '" + uri.text + "': " + uri.scheme + " devices are not supported yet");
   std::string known;
   for (const auto& s : supported_schemes()) known += (known.empty() ? "" : ", ") + s + ":";

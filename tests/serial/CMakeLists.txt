@@ -6,5 +6,6 @@ imud_add_test_suite(imud_serial_tests
   tick_unwrapper_test.cpp
   host_time_smoother_test.cpp
   protocol_detector_test.cpp
+  serial_source_pty_test.cpp
 )
 target_link_libraries(imud_serial_tests PRIVATE imud::drivers)

@@ -1,0 +1,80 @@
+#pragma once
+// serial:PATH?baud=115200&protocol=witmotion|mavlink|ximu3|auto[&protocol options] — an IMU on a
+// serial port (PATH may be a udev symlink). read() runs the transport, framer and decoder on the
+// caller's (reader) thread.
+//
+// Unplug and replug: when a read fails or the port vanishes, the source closes it, connected()
+// turns false and read() keeps returning ReadStatus::timeout while it reopens the port with backoff
+// (0.1 s doubling to 5 s). The state change is logged once (logger "serial"); a port that does not
+// exist is reported once, not on every retry. With protocol=auto the detector runs on the first
+// bytes after every (re)open and driver() names the protocol once found ("serial" before).
+
+#include "imud/drivers/device_uri.hpp"
+#include "imud/drivers/protocol.hpp"
+#include "imud/drivers/protocol_detector.hpp"
+#include "imud/drivers/serial_port.hpp"
+#include "imud/drivers/source.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace imud::drivers {
+
+struct SerialSourceOptions {
+  std::string path;
+  SerialSettings settings;
+  std::optional<Protocol> protocol;  // nullopt: auto
+  ProtocolOptions protocol_options;
+  std::chrono::milliseconds first_backoff{100};
+  std::chrono::milliseconds max_backoff{5000};
+};
+
+/// Reads baud, protocol and the protocol options; rejects unknown parameters. Throws
+/// std::invalid_argument naming the URI.
+SerialSourceOptions parse_serial_options(const DeviceUri& uri);
+
+class SerialSource final : public Source {
+ public:
+  using Opener = std::function<std::unique_ptr<Transport>(const std::string& path, const SerialSettings&)>;
+
+  /// Does not throw when the port is missing: it keeps trying (a daemon survives a device that is
+  /// plugged in later). `opener` replaces open_serial_port in tests.
+  SerialSource(std::string uri_text, SerialSourceOptions options, Opener opener = open_serial_port);
+
+  ReadStatus read(fusion::ImuSample& sample, std::chrono::milliseconds timeout) override;
+  const std::string& uri() const override { return uri_; }
+  std::string driver() const override;
+
+  /// The port is open and has not failed since.
+  bool connected() const { return connected_.load(); }
+  /// Times the port was (re)opened successfully.
+  std::uint64_t opens() const { return opens_.load(); }
+
+ private:
+  void try_open(std::chrono::steady_clock::time_point now);
+  void lost(const std::string& why);
+  bool pop_sample(fusion::ImuSample& sample);
+
+  std::string uri_;
+  SerialSourceOptions options_;
+  Opener opener_;
+  std::unique_ptr<Transport> transport_;
+  std::unique_ptr<SampleDecoder> decoder_;
+  std::optional<ProtocolDetector> detector_;
+  std::atomic<int> protocol_{-1};  // Protocol once known; driver() may be called from other threads
+  std::atomic<bool> connected_{false};
+  std::atomic<std::uint64_t> opens_{0};
+  std::chrono::milliseconds backoff_;
+  std::chrono::steady_clock::time_point next_attempt_{};
+  std::string last_error_;
+  std::uint64_t last_reported_errors_ = 0;
+  std::chrono::steady_clock::time_point last_error_log_{};
+};
+
+std::unique_ptr<Source> make_serial_source(const DeviceUri& uri);
+
+}  // namespace imud::drivers

@@ -1,0 +1,165 @@
+#include "imud/drivers/serial_source.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+#include <thread>
+
+namespace imud::drivers {
+
+namespace {
+
+std::shared_ptr<spdlog::logger> serial_log() {
+  static auto l = spdlog::get("serial") ? spdlog::get("serial") : spdlog::default_logger();
+  return l;
+}
+
+std::int64_t steady_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+SerialSourceOptions parse_serial_options(const DeviceUri& uri) {
+  SerialSourceOptions o;
+  o.path = uri.path;
+  for (const auto& [key, value] : uri.params)
+    if (key != "baud" && key != "protocol" && key != "parity" && key != "stop_bits" && !is_protocol_option(key))
+      throw std::invalid_argument("device '" + uri.text + "': unknown parameter '" + key +
+                                  "' (known: baud, protocol, parity, stop_bits and the protocol options)");
+  if (auto v = uri.param("baud")) {
+    try {
+      std::size_t used = 0;
+      o.settings.baud = std::stoi(*v, &used);
+      if (used != v->size() || o.settings.baud <= 0) throw std::invalid_argument("baud");
+    } catch (const std::exception&) {
+      throw std::invalid_argument("device '" + uri.text + "': baud=" + *v + " is not a positive integer");
+    }
+  }
+  if (auto v = uri.param("parity")) {
+    if (*v != "n" && *v != "e" && *v != "o")
+      throw std::invalid_argument("device '" + uri.text + "': parity=" + *v + " (expected n, e or o)");
+    o.settings.parity = (*v)[0];
+  }
+  if (auto v = uri.param("stop_bits")) {
+    if (*v != "1" && *v != "2") throw std::invalid_argument("device '" + uri.text + "': stop_bits=" + *v + " (1 or 2)");
+    o.settings.stop_bits = *v == "2" ? 2 : 1;
+  }
+  const std::string protocol = uri.param("protocol").value_or("auto");
+  if (protocol != "auto") {
+    o.protocol = parse_protocol(protocol);
+    if (!o.protocol)
+      throw std::invalid_argument("device '" + uri.text + "': protocol=" + protocol +
+                                  " (known: witmotion, mavlink, ximu3, auto)");
+  }
+  o.protocol_options = parse_protocol_options(uri);
+  return o;
+}
+
+SerialSource::SerialSource(std::string uri_text, SerialSourceOptions options, Opener opener)
+    : uri_(std::move(uri_text)), options_(std::move(options)), opener_(std::move(opener)), backoff_(options_.first_backoff) {
+  if (options_.protocol) {
+    decoder_ = make_sample_decoder(*options_.protocol, options_.protocol_options);
+    protocol_ = static_cast<int>(*options_.protocol);
+  }
+}
+
+std::string SerialSource::driver() const {
+  const int p = protocol_.load();
+  return p < 0 ? "serial" : std::string(protocol_name(static_cast<Protocol>(p)));
+}
+
+void SerialSource::try_open(std::chrono::steady_clock::time_point now) {
+  try {
+    transport_ = opener_(options_.path, options_.settings);
+  } catch (const std::exception& e) {
+    // One message per distinct problem, not one per retry.
+    if (e.what() != last_error_) serial_log()->warn("{}: {}; retrying (up to every {} s)", uri_, e.what(),
+                                                    std::chrono::duration<double>(options_.max_backoff).count());
+    last_error_ = e.what();
+    next_attempt_ = now + backoff_;
+    backoff_ = std::min(backoff_ * 2, options_.max_backoff);
+    return;
+  }
+  serial_log()->info("{}: {} open{}", uri_, options_.path, opens_ > 0 ? " again" : "");
+  last_error_.clear();
+  backoff_ = options_.first_backoff;
+  ++opens_;
+  connected_ = true;
+  if (decoder_ && options_.protocol) decoder_->reset();
+  if (!options_.protocol) {  // auto: detect afresh, a different device may have been plugged in
+    decoder_.reset();
+    detector_.emplace(options_.protocol_options);
+  }
+}
+
+void SerialSource::lost(const std::string& why) {
+  serial_log()->warn("{}: device gone ({}); reopening with backoff", uri_, why);
+  transport_.reset();
+  connected_ = false;
+  last_error_.clear();
+  backoff_ = options_.first_backoff;
+  next_attempt_ = std::chrono::steady_clock::now() + backoff_;
+}
+
+bool SerialSource::pop_sample(fusion::ImuSample& sample) {
+  if (!decoder_) return false;
+  if (!decoder_->next_sample(sample)) return false;
+  const auto& c = decoder_->counters();
+  const auto errors = c.decode_errors + decoder_->framer_counters().bad_checksums;
+  const auto now = std::chrono::steady_clock::now();
+  if (errors > last_reported_errors_ && now - last_error_log_ >= std::chrono::seconds(10)) {  // rate-limited
+    serial_log()->warn("{}: {} bad frames so far ({} bad checksums), dropped", uri_, errors,
+                       decoder_->framer_counters().bad_checksums);
+    last_reported_errors_ = errors;
+    last_error_log_ = now;
+  }
+  return true;
+}
+
+ReadStatus SerialSource::read(fusion::ImuSample& sample, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::array<std::uint8_t, 4096> buffer{};
+  while (true) {
+    if (pop_sample(sample)) return ReadStatus::sample;
+    auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return ReadStatus::timeout;
+    if (!transport_) {
+      if (now >= next_attempt_) try_open(now);
+      if (!transport_) {
+        std::this_thread::sleep_until(std::min(deadline, next_attempt_));
+        continue;
+      }
+    }
+    const auto remaining = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now);
+    std::size_t n = 0;
+    try {
+      n = transport_->read(buffer, std::max(remaining, std::chrono::milliseconds(1)));
+    } catch (const TransportError& e) {
+      lost(e.what());
+      continue;
+    }
+    if (n == 0) continue;
+    const auto bytes = std::span<const std::uint8_t>(buffer).first(n);
+    const std::int64_t host_ns = steady_now_ns();
+    if (decoder_) {
+      decoder_->feed(bytes, host_ns);
+    } else if (detector_) {
+      if (const auto p = detector_->feed(bytes, host_ns)) {
+        decoder_ = detector_->take_decoder();
+        detector_.reset();
+        protocol_ = static_cast<int>(*p);
+        serial_log()->info("{}: protocol detected: {}", uri_, protocol_name(*p));
+      }
+    }
+  }
+}
+
+std::unique_ptr<Source> make_serial_source(const DeviceUri& uri) {
+  return std::make_unique<SerialSource>(uri.text, parse_serial_options(uri));
+}
+
+}  // namespace imud::drivers

@@ -1,0 +1,162 @@
+// SerialSource end to end over real pseudo-terminals: encoded frames go into the master, samples come
+// out of the slave path (through a symlink, as udev makes them), across a moved symlink and a closed
+// and reopened pty.
+
+#include "imud/drivers/mavlink/encoder.hpp"
+#include "imud/drivers/open_source.hpp"
+#include "imud/drivers/pseudo_terminal.hpp"
+#include "imud/drivers/serial_source.hpp"
+#include "imud/drivers/witmotion/encoder.hpp"
+#include "imud/drivers/ximu3/encoder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace imud::drivers {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string temp_link(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / (name + "-" + std::to_string(::getpid()))).string();
+}
+
+fusion::ImuSample sample_at(int n) {
+  fusion::ImuSample s;
+  s.timestamp_ns = 1'000'000'000 + n * 5'000'000LL;
+  s.gyro_rad_s = {0.01 * n, -0.2, 0.3};
+  s.accel_m_s2 = Eigen::Vector3d(0.0, 0.1, 9.8);
+  return s;
+}
+
+std::vector<std::uint8_t> encode(const std::string& protocol, const fusion::ImuSample& s, int n) {
+  std::vector<std::uint8_t> out;
+  if (protocol == "mavlink") out = mavlink::encode_highres_imu(s, {static_cast<std::uint8_t>(n), 1, 1});
+  if (protocol == "witmotion") witmotion::encode_sample(s, {}, out);
+  if (protocol == "ximu3") ximu3::encode_sample(s, ximu3::Encoding::ascii, std::nullopt, out);
+  return out;
+}
+
+/// Writes samples from `first` on into the pty until `count` arrive through the source (or 3 s).
+std::vector<fusion::ImuSample> pump(PseudoTerminal& pty, Source& source, const std::string& protocol, int first,
+                                    int count) {
+  std::vector<fusion::ImuSample> got;
+  const auto give_up = std::chrono::steady_clock::now() + 3s;
+  int n = first;
+  while (static_cast<int>(got.size()) < count && std::chrono::steady_clock::now() < give_up) {
+    pty.write(encode(protocol, sample_at(n), n));
+    ++n;
+    fusion::ImuSample s;
+    while (source.read(s, 20ms) == ReadStatus::sample) got.push_back(s);
+  }
+  return got;
+}
+
+TEST(SerialSourcePty, MavlinkThroughASymlink) {
+  PseudoTerminal pty;
+  const std::string link = temp_link("imud-serial-mav");
+  pty.create_link(link);
+  auto source = open_source(parse_device_uri("serial:" + link + "?baud=115200&protocol=mavlink"));
+  EXPECT_EQ(source->driver(), "mavlink");
+  const auto got = pump(pty, *source, "mavlink", 0, 10);
+  ASSERT_GE(got.size(), 10U);
+  // Device time survives the trip; the first sample may be any of the first written.
+  const auto n0 = (got[0].timestamp_ns - 1'000'000'000) / 5'000'000;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const auto expected = sample_at(static_cast<int>(n0 + static_cast<std::int64_t>(i)));
+    EXPECT_EQ(got[i].timestamp_ns, expected.timestamp_ns);
+    EXPECT_NEAR((got[i].gyro_rad_s - expected.gyro_rad_s).norm(), 0.0, 1e-6);
+    EXPECT_GT(got[i].host_receive_ns, 0);
+  }
+  EXPECT_TRUE(dynamic_cast<SerialSource&>(*source).connected());
+}
+
+TEST(SerialSourcePty, MovedSymlinkAndClosedPtyReconnect) {
+  const std::string link = temp_link("imud-serial-move");
+  auto first = std::make_unique<PseudoTerminal>();
+  first->create_link(link);
+  SerialSourceOptions options;
+  options.path = link;
+  options.protocol = Protocol::mavlink;
+  options.first_backoff = 10ms;
+  SerialSource source("serial:" + link, options);
+  ASSERT_GE(pump(*first, source, "mavlink", 0, 3).size(), 3U);
+  EXPECT_EQ(source.opens(), 1U);
+
+  // Unplug: the device goes away (its symlink with it) and comes back under the same symlink as a
+  // different node.
+  first.reset();
+  fusion::ImuSample s;
+  const auto give_up = std::chrono::steady_clock::now() + 2s;
+  while (source.connected() && std::chrono::steady_clock::now() < give_up) source.read(s, 20ms);
+  EXPECT_FALSE(source.connected());  // the daemon can announce the device as gone
+  EXPECT_EQ(source.read(s, 50ms), ReadStatus::timeout);
+  EXPECT_FALSE(source.connected());
+  PseudoTerminal second;
+  second.create_link(link);
+  const auto again = pump(second, source, "mavlink", 100, 3);
+  ASSERT_GE(again.size(), 3U);
+  EXPECT_TRUE(source.connected());
+  EXPECT_EQ(source.opens(), 2U);
+  EXPECT_GE(again[0].timestamp_ns, sample_at(100).timestamp_ns);
+}
+
+TEST(SerialSourcePty, AutoDetectsEachProtocol) {
+  for (const std::string protocol : {"witmotion", "mavlink", "ximu3"}) {
+    PseudoTerminal pty;
+    auto source = open_source(parse_device_uri("serial:" + pty.slave_path()));
+    EXPECT_EQ(source->driver(), "serial");
+    const auto got = pump(pty, *source, protocol, 0, 5);
+    EXPECT_GE(got.size(), 5U) << protocol;
+    EXPECT_EQ(source->driver(), protocol);
+  }
+}
+
+TEST(SerialSourcePty, WitmotionTimesAreSmoothedAndIncreasing) {
+  PseudoTerminal pty;
+  auto source = open_source(parse_device_uri("serial:" + pty.slave_path() + "?protocol=witmotion"));
+  const auto got = pump(pty, *source, "witmotion", 0, 8);
+  ASSERT_GE(got.size(), 8U);
+  for (std::size_t i = 1; i < got.size(); ++i) EXPECT_GT(got[i].timestamp_ns, got[i - 1].timestamp_ns);
+}
+
+TEST(SerialSourcePty, MissingPortTimesOutWithoutThrowing) {
+  SerialSourceOptions options;
+  options.path = "/dev/imud-no-such-port";
+  options.protocol = Protocol::witmotion;
+  SerialSource source("serial:/dev/imud-no-such-port", options);
+  fusion::ImuSample s;
+  EXPECT_EQ(source.read(s, 30ms), ReadStatus::timeout);
+  EXPECT_EQ(source.read(s, 30ms), ReadStatus::timeout);
+  EXPECT_FALSE(source.connected());
+  EXPECT_EQ(source.opens(), 0U);
+}
+
+TEST(SerialSourceUri, ParametersAreChecked) {
+  auto error_of = [](const std::string& uri) -> std::string {
+    try {
+      parse_serial_options(parse_device_uri(uri));
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(error_of("serial:/dev/x?protocol=nmea").find("protocol=nmea"), std::string::npos);
+  EXPECT_NE(error_of("serial:/dev/x?baud=fast").find("baud=fast"), std::string::npos);
+  EXPECT_NE(error_of("serial:/dev/x?bud=9600").find("unknown parameter 'bud'"), std::string::npos);
+  EXPECT_NE(error_of("serial:/dev/x?gyro_range_dps=-1").find("gyro_range_dps"), std::string::npos);
+  const auto o = parse_serial_options(parse_device_uri("serial:/dev/x?baud=9600&protocol=witmotion&accel_range_g=4"));
+  EXPECT_EQ(o.settings.baud, 9600);
+  EXPECT_EQ(o.protocol, Protocol::witmotion);
+  EXPECT_DOUBLE_EQ(o.protocol_options.witmotion.accel_range_g, 4.0);
+}
+
+}  // namespace
+}  // namespace imud::drivers
