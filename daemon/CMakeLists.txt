@@ -23,6 +23,7 @@ imud_target_defaults(imud_daemon_core)
 add_executable(imuctl
   imuctl/main.cpp
   imuctl/cmd_sim.cpp
+  imuctl/cmd_sim_pty.cpp
   imuctl/cmd_fuse.cpp
   imuctl/cmd_eval.cpp
   imuctl/cmd_watch.cpp

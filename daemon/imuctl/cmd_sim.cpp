@@ -2,6 +2,7 @@
 // the body's true pose at every integrator step (t = 0 included) and the simulated IMU samples.
 
 #include "commands.hpp"
+#include "cmd_sim_pty.hpp"
 
 #include "imud/formats/euroc_csv.hpp"
 #include "imud/formats/tum_trajectory.hpp"
@@ -28,6 +29,8 @@ struct SimOptions {
   std::optional<double> rate_hz;
   bool ideal = false;
   bool list = false;
+  std::string pty_protocol;  // --pty: the simulator as a serial device (cmd_sim_pty.cpp)
+  std::string link_path;
 };
 
 void print_pose(const imud::sim::Simulation& sim) {
@@ -47,6 +50,8 @@ int run_sim(const SimOptions& o) {
     std::fprintf(stderr, "imuctl sim: give a SCENARIO (a built-in name or a .toml file; --list shows the built-ins)\n");
     return 2;
   }
+  if (!o.pty_protocol.empty())
+    return imud::imuctl::run_sim_pty({o.scenario, o.pty_protocol, o.link_path, o.duration_s, o.seed, o.rate_hz, o.ideal});
   imud::sim::Scenario scenario = imud::sim::load_scenario(o.scenario);
   if (o.duration_s) {
     if (!(*o.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
@@ -103,6 +108,10 @@ void imud::imuctl::add_sim_command(CLI::App& app) {
   cmd->add_option("--rate", options->rate_hz, "Override the IMU sample rate, Hz");
   cmd->add_flag("--ideal", options->ideal, "Noise-free IMU measurements");
   cmd->add_flag("--list", options->list, "List the built-in scenarios");
+  cmd->add_option("--pty", options->pty_protocol,
+                  "Act as a serial device: write the IMU in real time to a new pty in this protocol "
+                  "(witmotion, mavlink, ximu3, ximu3-binary) until stopped; prints the pty's path");
+  cmd->add_option("--link", options->link_path, "With --pty: also create this symlink to the pty");
   cmd->callback([options] {
     try {
       exit_code() = run_sim(*options);

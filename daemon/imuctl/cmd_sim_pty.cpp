@@ -1,0 +1,70 @@
+// imuctl sim SCENARIO --pty PROTOCOL: the simulated IMU written to a pseudo-terminal in a device
+// protocol, paced to real time, so `imud --device serial:PTY` (or any serial tool) reads it as it
+// would a device on a USB cable.
+
+#include "cmd_sim_pty.hpp"
+
+#include "imud/drivers/mavlink/encoder.hpp"
+#include "imud/drivers/pseudo_terminal.hpp"
+#include "imud/drivers/sim_source.hpp"
+#include "imud/drivers/witmotion/encoder.hpp"
+#include "imud/drivers/ximu3/encoder.hpp"
+#include "imud/sim/builtin_scenarios.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <vector>
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop_signal(int) { g_stop = 1; }
+
+// x-IMU3 magnetometer messages are in arbitrary units; 1 a.u. = 50 µT keeps them near 1.
+constexpr double kXimu3MagUtPerUnit = 50.0;
+
+}  // namespace
+
+int imud::imuctl::run_sim_pty(const SimPtyOptions& o) {
+  if (o.protocol != "witmotion" && o.protocol != "mavlink" && o.protocol != "ximu3" && o.protocol != "ximu3-binary") {
+    std::fprintf(stderr, "imuctl sim: --pty %s: expected witmotion, mavlink, ximu3 or ximu3-binary\n", o.protocol.c_str());
+    return 2;
+  }
+  imud::sim::Scenario scenario = imud::sim::load_scenario(o.scenario);
+  imud::drivers::SimSourceOptions sim_options;
+  sim_options.rate_hz = o.rate_hz;
+  sim_options.seed = o.seed;
+  sim_options.ideal = o.ideal;
+  sim_options.duration_s = o.duration_s;
+  imud::drivers::SimSource source("sim:" + o.scenario, std::move(scenario), sim_options);
+
+  imud::drivers::PseudoTerminal pty;
+  if (!o.link_path.empty()) pty.create_link(o.link_path);
+  std::printf("%s\n", o.link_path.empty() ? pty.slave_path().c_str() : o.link_path.c_str());
+  std::fflush(stdout);
+
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  std::vector<std::uint8_t> bytes;
+  std::uint8_t seq = 0;
+  while (!g_stop) {
+    imud::fusion::ImuSample sample;
+    const auto status = source.read(sample, std::chrono::milliseconds(100));
+    if (status == imud::drivers::ReadStatus::end) break;
+    if (status != imud::drivers::ReadStatus::sample) continue;
+    bytes.clear();
+    if (o.protocol == "witmotion") {
+      imud::drivers::witmotion::encode_sample(sample, {}, bytes);
+    } else if (o.protocol == "mavlink") {
+      bytes = imud::drivers::mavlink::encode_highres_imu(sample, {seq++, 1, 1});
+    } else {
+      const auto encoding = o.protocol == "ximu3" ? imud::drivers::ximu3::Encoding::ascii : imud::drivers::ximu3::Encoding::binary;
+      imud::drivers::ximu3::encode_sample(sample, encoding, kXimu3MagUtPerUnit, bytes);
+    }
+    pty.write(bytes);  // like a device: bytes nobody reads are lost, the clock goes on
+  }
+  if (pty.dropped_bytes() > 0)
+    std::fprintf(stderr, "imuctl sim: %llu bytes dropped while nobody read the pty\n",
+                 static_cast<unsigned long long>(pty.dropped_bytes()));
+  return 0;
+}
