@@ -45,16 +45,25 @@ SimSourceOptions parse_sim_options(const DeviceUri& uri) {
       o.ideal = flag(uri, key, value);
     } else if (key == "duration") {
       o.duration_s = positive_number(uri, key, value);
+    } else if (key == "burst_ms") {
+      int ms = 0;
+      const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), ms);
+      if (ec != std::errc{} || end != value.data() + value.size() || ms < 0 || ms > 1000)
+        throw std::invalid_argument("device '" + uri.text + "': burst_ms must be an integer 0..1000, got '" +
+                                    value + "'");
+      o.burst = std::chrono::milliseconds(ms);
     } else {
       throw std::invalid_argument("device '" + uri.text + "': unknown parameter '" + key +
-                                  "' (known: speed, rate, seed, ideal, duration)");
+                                  "' (known: speed, rate, seed, ideal, duration, burst_ms)");
     }
   }
   return o;
 }
 
 SimSource::SimSource(std::string uri_text, sim::Scenario scenario, const SimSourceOptions& options)
-    : uri_(std::move(uri_text)), speed_(options.speed) {
+    : uri_(std::move(uri_text)),
+      speed_(options.speed),
+      burst_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(options.burst)) {
   if (options.rate_hz) scenario.imu.rate_hz = *options.rate_hz;
   if (options.seed) scenario.imu.seed = *options.seed;
   if (options.ideal) scenario.imu.ideal = true;
@@ -78,12 +87,16 @@ ReadStatus SimSource::read(fusion::ImuSample& sample, std::chrono::milliseconds 
     }
     const auto offset = std::chrono::nanoseconds(
         static_cast<std::int64_t>(std::llround(static_cast<double>(pending_->timestamp_ns) / *speed_)));
-    const auto due = wall_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(offset);
+    auto due_offset = std::chrono::duration_cast<std::chrono::steady_clock::duration>(offset);
+    // Released at the first burst tick at or after it is due (see the header).
+    if (burst_.count() > 0)
+      due_offset = (due_offset + burst_ - std::chrono::steady_clock::duration(1)) / burst_ * burst_;
+    const auto due = wall_start_ + due_offset;
     if (due - now > timeout) {
-      std::this_thread::sleep_for(timeout);
+      if (timeout.count() > 0) std::this_thread::sleep_for(timeout);
       return ReadStatus::timeout;
     }
-    std::this_thread::sleep_until(due);
+    if (due > now) std::this_thread::sleep_until(due);
   }
   sample = *pending_;
   pending_.reset();

@@ -1,7 +1,7 @@
 // The simulator as a device source.
 
-#include "imud/drivers/device_uri.hpp"
 #include "imud/drivers/sim_source.hpp"
+#include "imud/drivers/device_uri.hpp"
 #include "imud/sim/simulation.hpp"
 
 #include <gmock/gmock.h>
@@ -74,6 +74,29 @@ TEST(SimSource, PacedToRealTime) {
   EXPECT_GE(std::chrono::steady_clock::now() - t0, 99ms);
 }
 
+TEST(SimSource, PacedSamplesComeInBursts) {
+  // 1 kHz in 10 ms bursts: t = 0 is due at once; t = 1 ms is held back to the 10 ms tick, and then
+  // every sample due by that tick (t = 2 … 10 ms) is readable without waiting.
+  auto src = make_sim_source(parse_device_uri("sim:at-rest?rate=1000&burst_ms=10"));
+  imud::fusion::ImuSample s;
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(src->read(s, 0ms), ReadStatus::sample);
+  ASSERT_EQ(src->read(s, 500ms), ReadStatus::sample);
+  EXPECT_EQ(s.timestamp_ns, 1'000'000);
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 9ms);
+  int more = 0;
+  while (src->read(s, 0ms) == ReadStatus::sample) ++more;
+  EXPECT_GE(more, 9);
+}
+
+TEST(SimSource, BurstOfZeroPacesEachSample) {
+  auto src = make_sim_source(parse_device_uri("sim:at-rest?rate=100&burst_ms=0"));
+  imud::fusion::ImuSample s;
+  ASSERT_EQ(src->read(s, 0ms), ReadStatus::sample);
+  ASSERT_EQ(src->read(s, 500ms), ReadStatus::sample);
+  EXPECT_EQ(s.timestamp_ns, 10'000'000);
+}
+
 TEST(SimSource, BadUris) {
   EXPECT_THAT([] { make_sim_source(parse_device_uri("sim:nope")); },
               testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("at-rest, turntable, tumbling, wobble")));
@@ -81,6 +104,9 @@ TEST(SimSource, BadUris) {
               testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("unknown parameter 'rat'")));
   EXPECT_THAT([] { make_sim_source(parse_device_uri("sim:at-rest?rate=-5")); },
               testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("rate must be a number > 0")));
+  EXPECT_THAT(
+      [] { make_sim_source(parse_device_uri("sim:at-rest?burst_ms=2.5")); },
+      testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("burst_ms must be an integer")));
   EXPECT_THROW(make_sim_source(parse_device_uri("sim:/nonexistent/file.toml")), imud::sim::ScenarioError);
 }
 
