@@ -22,17 +22,21 @@ std::shared_ptr<spdlog::logger> client_log() {
 std::shared_ptr<const std::string> ReportLines::att(WorldFrame frame, bool timing) {
   auto& slot = att_[(frame == WorldFrame::ned ? 2u : 0u) + (timing ? 1u : 0u)];
   if (!slot && report_.estimate) {
-    slot = std::make_shared<const std::string>(to_line(att_object(
-        device_, *report_.estimate, frame, report_.unix_ns, timing ? std::optional(report_.t_in_ns) : std::nullopt)));
+    auto line = std::make_shared<std::string>();
+    att_line(*line, device_, *report_.estimate, frame, report_.unix_ns,
+             timing ? std::optional(report_.t_in_ns) : std::nullopt);
+    slot = std::move(line);
   }
   return slot;
 }
 
 std::shared_ptr<const std::string> ReportLines::imu(bool timing) {
   auto& slot = imu_[timing ? 1u : 0u];
-  if (!slot)
-    slot = std::make_shared<const std::string>(to_line(
-        imu_object(device_, report_.sample, report_.unix_ns, timing ? std::optional(report_.t_in_ns) : std::nullopt)));
+  if (!slot) {
+    auto line = std::make_shared<std::string>();
+    imu_line(*line, device_, report_.sample, report_.unix_ns, timing ? std::optional(report_.t_in_ns) : std::nullopt);
+    slot = std::move(line);
+  }
   return slot;
 }
 
@@ -90,7 +94,7 @@ void ClientSession::handle_request(const std::string& text) {
       json att = json::array();
       std::size_t active = 0;
       const auto& devices = server_.devices();
-      const auto latest = server_.latest_reports();
+      const auto& latest = server_.latest_reports();
       for (std::size_t i = 0; i < devices.size(); ++i) {
         if (devices[i].activated_unix_ns) ++active;
         if (i < latest.size() && latest[i] && latest[i]->estimate && wants_device(devices[i].path))
@@ -127,8 +131,12 @@ void ClientSession::offer(std::size_t device, const Report& report, ReportLines&
     next_due_ns_[device] += interval_ns;
     if (next_due_ns_[device] <= t) next_due_ns_[device] = t + interval_ns;  // fell behind: restart
   }
-  if (policy_.imu) send(lines.imu(policy_.timing));
-  if (report.estimate) send(lines.att(policy_.frame, policy_.timing));
+  if (policy_.imu && !enqueue(lines.imu(policy_.timing))) return;
+  if (report.estimate) enqueue(lines.att(policy_.frame, policy_.timing));
+}
+
+void ClientSession::flush() {
+  if (!closed_ && !writing_ && !queue_.empty()) write_queued();
 }
 
 void ClientSession::announce_device(const DeviceInfo& device) {
@@ -136,16 +144,19 @@ void ClientSession::announce_device(const DeviceInfo& device) {
   send(device_object(device));
 }
 
-void ClientSession::send(const json& object) { send(std::make_shared<const std::string>(to_line(object))); }
+void ClientSession::send(const json& object) {
+  if (enqueue(std::make_shared<const std::string>(to_line(object)))) flush();
+}
 
-void ClientSession::send(std::shared_ptr<const std::string> line) {
-  if (closed_ || !line) return;
+bool ClientSession::enqueue(std::shared_ptr<const std::string> line) {
+  if (closed_) return false;
+  if (!line) return true;
   if (queue_.size() >= server_.queue_limit()) {
     server_.session_closed(shared_from_this(), true);
-    return;
+    return false;
   }
   queue_.push_back(std::move(line));
-  if (!writing_) write_queued();
+  return true;
 }
 
 void ClientSession::write_queued() {

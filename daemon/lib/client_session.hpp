@@ -34,8 +34,12 @@ class ClientSession : public std::enable_shared_from_this<ClientSession> {
  public:
   ClientSession(Server& server, asio::ip::tcp::socket socket, std::size_t device_count);
   void start();
-  /// Offers one report; sends what the policy asks for, honouring the rate limit.
+  /// Offers one report; queues what the policy asks for, honouring the rate limit. Nothing is
+  /// written until flush().
   void offer(std::size_t device, const Report& report, ReportLines& lines);
+  /// Starts writing what offer() queued, unless a write is already under way (then it goes out
+  /// with the next one): at most one write per client in flight.
+  void flush();
   /// A device appeared or went away.
   void announce_device(const DeviceInfo& device);
   void close();
@@ -45,7 +49,9 @@ class ClientSession : public std::enable_shared_from_this<ClientSession> {
  private:
   void read();
   void handle_request(const std::string& text);
-  void send(std::shared_ptr<const std::string> line);
+  /// Queues a line; false when the queue was full and the session dropped itself.
+  bool enqueue(std::shared_ptr<const std::string> line);
+  /// Queues and writes at once (replies, DEVICE announcements).
   void send(const nlohmann::ordered_json& object);
   void write_queued();
   bool wants_device(const std::string& path) const;

@@ -6,8 +6,8 @@
 
 #include "imud/drivers/open_source.hpp"
 
-#include <asio.hpp>
 #include <spdlog/spdlog.h>
+#include <asio.hpp>
 
 #include <csignal>
 #include <memory>
@@ -39,15 +39,29 @@ void schedule_flush(asio::steady_timer& timer, const std::vector<std::unique_ptr
 int run_daemon(const DaemonConfig& config) {
   const auto paths = device_paths(config.devices);
 
-  // Open everything that can fail before anything starts, so a mistake fails at once.
+  // Check everything that is a mistake in the configuration before anything starts, so it fails at
+  // once: bad URIs and parameters (std::invalid_argument), bad tracker settings, simulator scenario
+  // files, recordings already there. A device that merely is not there (yet) does not stop imud:
+  // its runner logs why and keeps trying to open it (DeviceRunner, RetryPolicy).
   std::vector<std::unique_ptr<drivers::Source>> sources;
+  std::vector<drivers::DeviceUri> uris;
   std::vector<DeviceInfo> infos;
   std::vector<std::unique_ptr<DeviceRecorder>> recorders;
   try {
     for (std::size_t i = 0; i < config.devices.size(); ++i) {
-      sources.push_back(drivers::open_source(drivers::parse_device_uri(config.devices[i].uri)));
+      uris.push_back(drivers::parse_device_uri(config.devices[i].uri));
       fusion::Tracker check(config.devices[i].tracker);  // validates the tracker settings
-      infos.push_back(DeviceInfo{paths[i], sources.back()->driver(), std::nullopt});
+      std::unique_ptr<drivers::Source> source;
+      try {
+        source = drivers::open_source(uris.back());
+      } catch (const std::invalid_argument&) {
+        throw;
+      } catch (const std::exception&) {
+        if (uris.back().scheme == "sim") throw;
+        // The runner tries again at once and logs the reason.
+      }
+      infos.push_back(DeviceInfo{paths[i], source ? source->driver() : uris.back().scheme, std::nullopt});
+      sources.push_back(std::move(source));
       if (config.record_dir)
         recorders.push_back(std::make_unique<DeviceRecorder>(*config.record_dir, paths[i], config.devices[i].uri));
     }
@@ -76,16 +90,17 @@ int run_daemon(const DaemonConfig& config) {
     sinks.on_device = [&io, srv, i](const DeviceInfo& info) {
       asio::post(io, [srv, i, info] { srv->set_device(i, info); });
     };
-    auto in_flight = std::make_shared<std::atomic<std::size_t>>(0);  // posted, not yet published
-    sinks.on_report = [&io, srv, i, recorder, in_flight](std::shared_ptr<const Report> report) {
-      if (recorder) recorder->write(report->sample, report->estimate);
-      in_flight->fetch_add(1, std::memory_order_relaxed);
-      asio::post(io, [srv, i, in_flight, report = std::move(report)]() mutable {
-        in_flight->fetch_sub(1, std::memory_order_relaxed);
-        srv->publish(i, std::move(report));
+    auto in_flight = std::make_shared<std::atomic<std::size_t>>(0);  // reports posted, not yet published
+    sinks.on_reports = [&io, srv, i, recorder, in_flight](std::shared_ptr<const ReportBatch> batch) {
+      if (recorder)
+        for (const Report& r : *batch) recorder->write(r.sample, r.estimate);
+      in_flight->fetch_add(batch->size(), std::memory_order_relaxed);
+      asio::post(io, [srv, i, in_flight, batch = std::move(batch)] {
+        in_flight->fetch_sub(batch->size(), std::memory_order_relaxed);
+        srv->publish(i, *batch);
       });
     };
-    const auto uri = drivers::parse_device_uri(config.devices[i].uri);
+    const auto& uri = uris[i];
     if (uri.param("speed") == "max") {
       // As fast as possible, but not faster than the event loop and the clients that read: wait
       // while the loop or a client queue is half full, at most 2 s per sample.
@@ -105,8 +120,12 @@ int run_daemon(const DaemonConfig& config) {
         gave_up = full();
       };
     }
-    runners.push_back(
-        std::make_unique<DeviceRunner>(paths[i], std::move(sources[i]), config.devices[i].tracker, std::move(sinks)));
+    runners.push_back(std::make_unique<DeviceRunner>(paths[i], std::move(sources[i]),
+                                                     config.devices[i].tracker, std::move(sinks),
+                                                     [uri] { return drivers::open_source(uri); }));
+    // A batch (two lines a report with "imu") must fit in a client queue on top of the half that
+    // wait_for_room allows.
+    runners.back()->set_max_batch(config.server.client_queue_limit / 8);
   }
 
   asio::steady_timer flush_timer(io);

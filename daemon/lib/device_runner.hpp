@@ -8,7 +8,9 @@
 #include "imud/drivers/source.hpp"
 #include "imud/fusion/tracker.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
@@ -19,8 +21,9 @@ namespace imud::daemon {
 struct RunnerSinks {
   /// The device appeared (activated set) or went away (activated empty). Reader thread.
   std::function<void(const DeviceInfo&)> on_device;
-  /// Every sample read, with the tracker's estimate when it accepted it. Reader thread.
-  std::function<void(std::shared_ptr<const Report>)> on_report;
+  /// The samples of one read (what the source had ready at once, at most kMaxBatch), each with the
+  /// tracker's estimate when it accepted it. Reader thread.
+  std::function<void(std::shared_ptr<const ReportBatch>)> on_reports;
   /// Only for sources that are not real time: returns when the publisher has room for more
   /// (it may give up waiting, and then a client that stopped reading gets dropped). Empty: never wait.
   std::function<void(const std::atomic<bool>& stop)> wait_for_room;
@@ -38,27 +41,56 @@ class SampleClock {
   std::int64_t offset_ns_ = 0;
 };
 
+/// Opens the device; throws when it cannot (not there yet, unplugged, no permission).
+using SourceFactory = std::function<std::unique_ptr<drivers::Source>()>;
+
+/// How long to wait before trying to open a device again: `initial`, doubling up to `max`.
+struct RetryPolicy {
+  std::chrono::milliseconds initial{500};
+  std::chrono::milliseconds max{8000};
+};
+
 class DeviceRunner {
  public:
-  DeviceRunner(std::string path, std::unique_ptr<drivers::Source> source, const fusion::TrackerConfig& tracker,
-               RunnerSinks sinks);
+  /// At most this many samples per batch, so a source that is never idle (a replay at speed=max)
+  /// still hands its samples over in small steps.
+  static constexpr std::size_t kMaxBatch = 64;
+
+  /// `source` is the device opened already, or null when it could not be opened yet. Either way the
+  /// runner calls `reopen` (with RetryPolicy's backoff) whenever it has no source: at start when
+  /// `source` is null, and after a read threw (the device went away). A source that ends
+  /// (ReadStatus::end) is finished for good and is not reopened. An empty `reopen`: never retry.
+  DeviceRunner(std::string path, std::unique_ptr<drivers::Source> source,
+               const fusion::TrackerConfig& tracker, RunnerSinks sinks, SourceFactory reopen = {},
+               RetryPolicy retry = {});
   ~DeviceRunner();
   DeviceRunner(const DeviceRunner&) = delete;
   DeviceRunner& operator=(const DeviceRunner&) = delete;
 
+  /// Smaller batches for a small client queue (call before start()).
+  void set_max_batch(std::size_t samples) { max_batch_ = std::clamp<std::size_t>(samples, 1, kMaxBatch); }
   void start();
-  /// Asks the thread to stop after the current read (at most ~100 ms) and joins it.
+  /// Asks the thread to stop after the current read or retry wait (at most ~100 ms) and joins it.
   void stop();
   bool finished() const { return finished_.load(); }
   const std::string& path() const { return path_; }
 
  private:
   void run();
+  /// Reads and publishes until the source ends (true), throws or is told to stop (false).
+  bool stream();
+  /// Opens the source, waiting between attempts; false when told to stop first.
+  bool open_with_retry(std::chrono::milliseconds& backoff);
+  /// Sleeps up to `d`, waking early when told to stop.
+  void sleep_unless_stopped(std::chrono::milliseconds d);
 
   std::string path_;
   std::unique_ptr<drivers::Source> source_;
-  fusion::Tracker tracker_;
+  fusion::TrackerConfig tracker_config_;
   RunnerSinks sinks_;
+  SourceFactory reopen_;
+  RetryPolicy retry_;
+  std::size_t max_batch_ = kMaxBatch;
   std::atomic<bool> stop_{false};
   std::atomic<bool> finished_{false};
   std::thread thread_;

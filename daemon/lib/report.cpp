@@ -2,9 +2,13 @@
 
 #include "imud/fusion/euler.hpp"
 
+#include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <string_view>
 
 namespace imud::daemon {
 
@@ -21,10 +25,11 @@ void put(json& j, const char* key, double value) {
   if (std::isfinite(value)) j[key] = value;
 }
 
-void put_vec(json& j, const char* kx, const char* ky, const char* kz, const Vec3& v, double scale) {
-  put(j, kx, v.x() * scale);
-  put(j, ky, v.y() * scale);
-  put(j, kz, v.z() * scale);
+template <typename Out>
+void put_vec(Out& out, const char* kx, const char* ky, const char* kz, const Vec3& v, double scale) {
+  out.num(kx, v.x() * scale);
+  out.num(ky, v.y() * scale);
+  out.num(kz, v.z() * scale);
 }
 
 double wrap_360(double deg) {
@@ -44,17 +49,18 @@ const Quat& q_flu_frd() {
   return q;
 }
 
+constexpr std::array<std::pair<std::uint32_t, const char*>, 6> kStatusNames{{
+    {fusion::kStatusInitializing, "initializing"},
+    {fusion::kStatusAtRest, "rest"},
+    {fusion::kStatusAccelRejected, "accel_rejected"},
+    {fusion::kStatusMagDisturbed, "mag_disturbed"},
+    {fusion::kStatusGap, "gap"},
+    {fusion::kStatusSaturated, "saturated"},
+}};
+
 json status_flags(std::uint32_t status) {
-  static constexpr std::array<std::pair<std::uint32_t, const char*>, 6> kNames{{
-      {fusion::kStatusInitializing, "initializing"},
-      {fusion::kStatusAtRest, "rest"},
-      {fusion::kStatusAccelRejected, "accel_rejected"},
-      {fusion::kStatusMagDisturbed, "mag_disturbed"},
-      {fusion::kStatusGap, "gap"},
-      {fusion::kStatusSaturated, "saturated"},
-  }};
   json flags = json::array();
-  for (const auto& [bit, name] : kNames)
+  for (const auto& [bit, name] : kStatusNames)
     if (status & bit) flags.push_back(name);
   return flags;
 }
@@ -71,45 +77,190 @@ Vec3 body_vector_in_frame(const Vec3& v_body, WorldFrame frame) {
   return {v_body.x(), -v_body.y(), -v_body.z()};
 }
 
-json att_object(const std::string& device, const fusion::Estimate& e, WorldFrame frame, std::int64_t unix_ns,
-                std::optional<std::int64_t> t_in_ns) {
+namespace {
+
+/// Builds an nlohmann object (POLL, tests).
+class ObjectOut {
+ public:
+  void str(const char* key, std::string_view v) { j_[key] = std::string(v); }
+  void integer(const char* key, std::int64_t v) { j_[key] = v; }
+  void unsigned_integer(const char* key, std::uint32_t v) { j_[key] = v; }
+  void num(const char* key, double v) { put(j_, key, v); }
+  template <std::size_t N>
+  void nums(const char* key, const std::array<double, N>& v) {
+    j_[key] = v;
+  }
+  void flags(const char* key, std::uint32_t status) { j_[key] = status_flags(status); }
+  json take() { return std::move(j_); }
+
+ private:
+  json j_ = json::object();
+};
+
+/// Writes the line directly (the stream to clients): the same keys in the same order as ObjectOut
+/// gives, without building a JSON tree per report. Doubles print as the shortest text that reads
+/// back to the same value, with ".0" on whole numbers as nlohmann prints them.
+class LineOut {
+ public:
+  explicit LineOut(std::string& out) : out_(out) {
+    out_.clear();
+    out_ += '{';
+  }
+  void str(const char* key, std::string_view v) {
+    this->key(key);
+    quoted(v);
+  }
+  void integer(const char* key, std::int64_t v) {
+    this->key(key);
+    append_chars(v);
+  }
+  void unsigned_integer(const char* key, std::uint32_t v) {
+    this->key(key);
+    append_chars(v);
+  }
+  void num(const char* key, double v) {
+    if (!std::isfinite(v)) return;
+    this->key(key);
+    number(v);
+  }
+  template <std::size_t N>
+  void nums(const char* key, const std::array<double, N>& v) {
+    this->key(key);
+    out_ += '[';
+    for (std::size_t i = 0; i < N; ++i) {
+      if (i) out_ += ',';
+      number(v[i]);
+    }
+    out_ += ']';
+  }
+  void flags(const char* key, std::uint32_t status) {
+    this->key(key);
+    out_ += '[';
+    bool first = true;
+    for (const auto& [bit, name] : kStatusNames) {
+      if (!(status & bit)) continue;
+      if (!first) out_ += ',';
+      first = false;
+      quoted(name);
+    }
+    out_ += ']';
+  }
+  void finish() { out_ += "}\r\n"; }
+
+ private:
+  void key(const char* k) {
+    if (out_.size() > 1) out_ += ',';
+    out_ += '"';
+    out_ += k;  // keys are plain ASCII literals
+    out_ += "\":";
+  }
+  void quoted(std::string_view v) {
+    out_ += '"';
+    for (const char c : v) {
+      const auto u = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        out_ += '\\';
+        out_ += c;
+      } else if (u < 0x20) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", u);
+        out_ += buf;
+      } else {
+        out_ += c;
+      }
+    }
+    out_ += '"';
+  }
+  template <typename T>
+  void append_chars(T v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out_.append(buf, r.ptr);
+  }
+  void number(double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out_.append(buf, r.ptr);
+    if (std::find_if(buf, r.ptr, [](char c) { return c == '.' || c == 'e'; }) == r.ptr) out_ += ".0";
+  }
+
+  std::string& out_;
+};
+
+template <typename Out>
+void write_att(Out& out, const std::string& device, const fusion::Estimate& e, WorldFrame frame,
+               std::int64_t unix_ns, std::optional<std::int64_t> t_in_ns) {
   static const fusion::EulerSequence kZyx{{2, 1, 0}, fusion::EulerFrame::intrinsic};
-  json j{{"class", "ATT"}, {"device", device}, {"time", iso8601_utc(unix_ns)}};
+  out.str("class", "ATT");
+  out.str("device", device);
+  out.str("time", iso8601_utc(unix_ns));
 
   const Quat q_enu = e.q_world_body.normalized();
   const auto enu = fusion::euler_from_quat(kZyx, q_enu);
-  put(j, "heading", wrap_360(90.0 - enu.angles_rad[0] * kDegPerRad));
+  out.num("heading", wrap_360(90.0 - enu.angles_rad[0] * kDegPerRad));
 
   const Quat q = quat_in_frame(q_enu, frame);
   const auto angles = frame == WorldFrame::enu ? enu : fusion::euler_from_quat(kZyx, q);
-  put(j, "pitch", angles.angles_rad[1] * kDegPerRad);
-  put(j, "roll", angles.angles_rad[2] * kDegPerRad);
-  put(j, "yaw", angles.angles_rad[0] * kDegPerRad);
+  out.num("pitch", angles.angles_rad[1] * kDegPerRad);
+  out.num("roll", angles.angles_rad[2] * kDegPerRad);
+  out.num("yaw", angles.angles_rad[0] * kDegPerRad);
 
-  put_vec(j, "gyro_x", "gyro_y", "gyro_z", body_vector_in_frame(e.omega_body_rad_s, frame), kDegPerRad);
-  if (e.accel_m_s2) put_vec(j, "acc_x", "acc_y", "acc_z", body_vector_in_frame(*e.accel_m_s2, frame), 1.0);
-  if (e.mag_uT) put_vec(j, "mag_x", "mag_y", "mag_z", body_vector_in_frame(*e.mag_uT, frame), 1.0);
+  put_vec(out, "gyro_x", "gyro_y", "gyro_z", body_vector_in_frame(e.omega_body_rad_s, frame), kDegPerRad);
+  if (e.accel_m_s2) put_vec(out, "acc_x", "acc_y", "acc_z", body_vector_in_frame(*e.accel_m_s2, frame), 1.0);
+  if (e.mag_uT) put_vec(out, "mag_x", "mag_y", "mag_z", body_vector_in_frame(*e.mag_uT, frame), 1.0);
 
-  if (q.coeffs().allFinite()) j["q_world_body"] = {q.w(), q.x(), q.y(), q.z()};
-  j["imud_frame"] = std::string(frame_name(frame));
+  if (q.coeffs().allFinite()) out.nums("q_world_body", std::array<double, 4>{q.w(), q.x(), q.y(), q.z()});
+  out.str("imud_frame", frame_name(frame));
   const Vec3 bias_deg_s = body_vector_in_frame(e.gyro_bias_rad_s, frame) * kDegPerRad;
-  if (bias_deg_s.allFinite()) j["imud_gyro_bias"] = {bias_deg_s.x(), bias_deg_s.y(), bias_deg_s.z()};
-  j["imud_status"] = e.status;
-  j["imud_flags"] = status_flags(e.status);
-  j["imud_t_ns"] = e.timestamp_ns;
-  if (t_in_ns) j["imud_t_in_ns"] = *t_in_ns;
-  return j;
+  if (bias_deg_s.allFinite())
+    out.nums("imud_gyro_bias", std::array<double, 3>{bias_deg_s.x(), bias_deg_s.y(), bias_deg_s.z()});
+  out.unsigned_integer("imud_status", e.status);
+  out.flags("imud_flags", e.status);
+  out.integer("imud_t_ns", e.timestamp_ns);
+  if (t_in_ns) out.integer("imud_t_in_ns", *t_in_ns);
+}
+
+template <typename Out>
+void write_imu(Out& out, const std::string& device, const fusion::ImuSample& s, std::int64_t unix_ns,
+               std::optional<std::int64_t> t_in_ns) {
+  out.str("class", "IMU");
+  out.str("device", device);
+  out.str("time", iso8601_utc(unix_ns));
+  put_vec(out, "gyro_x", "gyro_y", "gyro_z", s.gyro_rad_s, kDegPerRad);
+  if (s.accel_m_s2) put_vec(out, "acc_x", "acc_y", "acc_z", *s.accel_m_s2, 1.0);
+  if (s.mag_uT) put_vec(out, "mag_x", "mag_y", "mag_z", *s.mag_uT, 1.0);
+  out.integer("imud_t_ns", s.timestamp_ns);
+  if (t_in_ns) out.integer("imud_t_in_ns", *t_in_ns);
+}
+
+}  // namespace
+
+json att_object(const std::string& device, const fusion::Estimate& e, WorldFrame frame, std::int64_t unix_ns,
+                std::optional<std::int64_t> t_in_ns) {
+  ObjectOut out;
+  write_att(out, device, e, frame, unix_ns, t_in_ns);
+  return out.take();
 }
 
 json imu_object(const std::string& device, const fusion::ImuSample& s, std::int64_t unix_ns,
                 std::optional<std::int64_t> t_in_ns) {
-  json j{{"class", "IMU"}, {"device", device}, {"time", iso8601_utc(unix_ns)}};
-  put_vec(j, "gyro_x", "gyro_y", "gyro_z", s.gyro_rad_s, kDegPerRad);
-  if (s.accel_m_s2) put_vec(j, "acc_x", "acc_y", "acc_z", *s.accel_m_s2, 1.0);
-  if (s.mag_uT) put_vec(j, "mag_x", "mag_y", "mag_z", *s.mag_uT, 1.0);
-  j["imud_t_ns"] = s.timestamp_ns;
-  if (t_in_ns) j["imud_t_in_ns"] = *t_in_ns;
-  return j;
+  ObjectOut out;
+  write_imu(out, device, s, unix_ns, t_in_ns);
+  return out.take();
+}
+
+void att_line(std::string& line, const std::string& device, const fusion::Estimate& e, WorldFrame frame,
+              std::int64_t unix_ns, std::optional<std::int64_t> t_in_ns) {
+  LineOut out(line);
+  write_att(out, device, e, frame, unix_ns, t_in_ns);
+  out.finish();
+}
+
+void imu_line(std::string& line, const std::string& device, const fusion::ImuSample& s, std::int64_t unix_ns,
+              std::optional<std::int64_t> t_in_ns) {
+  LineOut out(line);
+  write_imu(out, device, s, unix_ns, t_in_ns);
+  out.finish();
 }
 
 }  // namespace imud::daemon

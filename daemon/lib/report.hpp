@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace imud::daemon {
 
@@ -32,6 +33,11 @@ struct Report {
   std::optional<fusion::Estimate> estimate;  // nullopt when the tracker dropped the sample
 };
 
+/// The reports of the samples one read of a device produced (a USB packet, a simulator burst), in
+/// order. Reader threads hand these to the event loop whole: one post, one pass over the clients
+/// and one write per client per batch, however many samples it holds.
+using ReportBatch = std::vector<Report>;
+
 /// q_world_body expressed in `frame` (see the header comment).
 fusion::Quat quat_in_frame(const fusion::Quat& q_enu_body, WorldFrame frame);
 /// A body-frame vector in the frame's body convention: unchanged for ENU, (x, −y, −z) for NED.
@@ -42,5 +48,12 @@ nlohmann::ordered_json att_object(const std::string& device, const fusion::Estim
 /// Raw measurement as the device sent it, in the sensor frame (no remap, no frame change).
 nlohmann::ordered_json imu_object(const std::string& device, const fusion::ImuSample& sample, std::int64_t unix_ns,
                           std::optional<std::int64_t> t_in_ns);
+
+/// The same objects as one line each (compact JSON, CR LF), written into `line` (its capacity is
+/// reused) without building a JSON tree: what the stream to clients uses.
+void att_line(std::string& line, const std::string& device, const fusion::Estimate& estimate, WorldFrame frame,
+              std::int64_t unix_ns, std::optional<std::int64_t> t_in_ns);
+void imu_line(std::string& line, const std::string& device, const fusion::ImuSample& sample, std::int64_t unix_ns,
+              std::optional<std::int64_t> t_in_ns);
 
 }  // namespace imud::daemon

@@ -69,15 +69,25 @@ void Server::accept(std::size_t index) {
   });
 }
 
-void Server::publish(std::size_t device, std::shared_ptr<const Report> report) {
-  if (device >= devices_.size() || !report) return;
-  ++stats_.reports_in;
-  if (report->estimate) latest_[device] = report;
+void Server::publish(std::size_t device, const ReportBatch& batch) {
+  if (device >= devices_.size() || batch.empty()) return;
+  stats_.reports_in += batch.size();
+  for (auto it = batch.rbegin(); it != batch.rend(); ++it) {
+    if (it->estimate) {
+      latest_[device] = *it;
+      break;
+    }
+  }
   if (sessions_.empty()) return;
-  ReportLines lines(devices_[device].path, *report);
-  // A session may drop itself while offered a line, so iterate over a copy.
-  const std::vector<std::shared_ptr<ClientSession>> sessions(sessions_.begin(), sessions_.end());
-  for (const auto& s : sessions) s->offer(device, *report, lines);
+  // A session may drop itself while offered a line, so iterate over a copy. Lines are only queued
+  // here; each session then writes everything it queued at once.
+  fanout_.assign(sessions_.begin(), sessions_.end());
+  for (const Report& report : batch) {
+    ReportLines lines(devices_[device].path, report);
+    for (const auto& s : fanout_) s->offer(device, report, lines);
+  }
+  for (const auto& s : fanout_) s->flush();
+  fanout_.clear();
   update_backlog();
 }
 

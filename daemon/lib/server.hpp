@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -47,7 +48,8 @@ class Server {
   /// The bound endpoints (with the real port when 0 was asked for).
   std::vector<asio::ip::tcp::endpoint> local_endpoints() const;
 
-  void publish(std::size_t device, std::shared_ptr<const Report> report);
+  /// One batch of a device's reports: each client gets all the lines it wants from it in one write.
+  void publish(std::size_t device, const ReportBatch& batch);
   /// A device appeared or went away: remembered for DEVICES, announced to watchers as DEVICE.
   void set_device(std::size_t device, DeviceInfo info);
   /// Closes the acceptors and every client.
@@ -62,7 +64,8 @@ class Server {
 
   // For sessions.
   const std::vector<DeviceInfo>& devices() const { return devices_; }
-  std::vector<std::shared_ptr<const Report>> latest_reports() const { return latest_; }
+  /// Per device, its latest report with an estimate (for POLL).
+  const std::vector<std::optional<Report>>& latest_reports() const { return latest_; }
   std::size_t queue_limit() const { return options_.client_queue_limit; }
   void session_closed(const std::shared_ptr<ClientSession>& session, bool slow);
 
@@ -74,7 +77,8 @@ class Server {
   std::vector<std::unique_ptr<asio::ip::tcp::acceptor>> acceptors_;
   std::set<std::shared_ptr<ClientSession>> sessions_;
   std::vector<DeviceInfo> devices_;
-  std::vector<std::shared_ptr<const Report>> latest_;
+  std::vector<std::optional<Report>> latest_;
+  std::vector<std::shared_ptr<ClientSession>> fanout_;  // reused by publish()
   ServerStats stats_;
   bool stopped_ = false;
   std::atomic<std::size_t> backlog_{0};

@@ -108,5 +108,30 @@ TEST(ImuReport, RawMeasurementsInDegreesPerSecond) {
   EXPECT_EQ(j["time"], "1970-01-01T00:00:01.000Z");
 }
 
+// The stream's lines are written without a JSON tree; they must say what the objects say, key for
+// key and in the same order, and read back to the same numbers.
+TEST(ReportLines, DirectLinesEqualTheObjects) {
+  auto e = estimate_with(fusion::Quat(Eigen::AngleAxisd(0.7, fusion::Vec3(0.2, -0.5, 1.0).normalized())));
+  e.mag_uT = fusion::Vec3{21.5, -3.0, -40.0};
+  e.accel_m_s2 = fusion::Vec3{std::nan(""), 1e-7, 2.0};  // left out, tiny, whole
+  e.status = fusion::kStatusInitializing | fusion::kStatusAccelRejected | fusion::kStatusSaturated;
+  std::string line;
+  for (const auto frame : {WorldFrame::enu, WorldFrame::ned}) {
+    for (const auto t_in : {std::optional<std::int64_t>{}, std::optional<std::int64_t>{123456789012345}}) {
+      att_line(line, "dev \"quoted\"\t", e, frame, 1'700'000'000'123'456'789, t_in);
+      const auto object = att_object("dev \"quoted\"\t", e, frame, 1'700'000'000'123'456'789, t_in);
+      ASSERT_TRUE(line.ends_with("}\r\n")) << line;
+      const auto parsed = nlohmann::ordered_json::parse(line);
+      EXPECT_EQ(parsed, object) << line;
+    }
+  }
+  fusion::ImuSample s;
+  s.timestamp_ns = 5;
+  s.gyro_rad_s = {0.123456789, -1.0, 0.0};
+  s.accel_m_s2 = fusion::Vec3{0.1, 0.2, 9.80665};
+  imu_line(line, "d", s, 1'000'000'000, 77);
+  EXPECT_EQ(nlohmann::ordered_json::parse(line), imu_object("d", s, 1'000'000'000, 77)) << line;
+}
+
 }  // namespace
 }  // namespace imud::daemon

@@ -70,14 +70,14 @@ TEST(Server, SlowClientIsDroppedOthersKeepReceiving) {
     if (server.stats().clients_accepted < 2 || !fast_watching) continue;
     // Keep the reading client at most a few lines behind, so only the other one can fall behind.
     if (published - fast_atts.load() > 8) continue;
-    for (int k = 0; k < 4; ++k) {
-      auto r = std::make_shared<Report>();
-      r->sample.timestamp_ns = published * 1'000'000;
-      r->estimate = fusion::Estimate{};
-      r->estimate->timestamp_ns = r->sample.timestamp_ns;
-      server.publish(0, std::move(r));
+    ReportBatch batch(4);
+    for (Report& r : batch) {
+      r.sample.timestamp_ns = published * 1'000'000;
+      r.estimate = fusion::Estimate{};
+      r.estimate->timestamp_ns = r.sample.timestamp_ns;
       ++published;
     }
+    server.publish(0, batch);
     if (server.stats().clients_dropped_slow == 1 && fast_atts > 100) break;
   }
   EXPECT_EQ(server.stats().clients_dropped_slow, 1u);
