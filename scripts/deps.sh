@@ -13,6 +13,7 @@ IMUD_DEB_PACKAGES=(
   libhidapi-dev        # USB HID devices
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev     # benchmarks
+  tmux                 # end-to-end test of imuctl watch's screen
 )
 
 imud_install_deps() {

@@ -3,7 +3,9 @@ imud_add_test_suite(imud_e2e_tests
   imud_process.cpp
   protocol_e2e_test.cpp
   recording_e2e_test.cpp
+  lifecycle_e2e_test.cpp
+  imuctl_e2e_test.cpp
 )
 # The line client (real POSIX sockets) comes from the daemon library; the daemon itself is the binary.
 target_link_libraries(imud_e2e_tests PRIVATE imud_daemon_core imud::formats)
-add_dependencies(imud_e2e_tests imud)
+add_dependencies(imud_e2e_tests imud imuctl)

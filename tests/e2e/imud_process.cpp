@@ -59,9 +59,14 @@ std::vector<std::string> data_lines(const std::string& path) {
 }
 
 std::string imud_binary() { return (fs::path(IMUD_BINARY_DIR) / "daemon" / "imud").string(); }
+std::string imuctl_binary() { return (fs::path(IMUD_BINARY_DIR) / "daemon" / "imuctl").string(); }
 
-ImudProcess::ImudProcess(std::vector<std::string> args, std::string log_path) : log_path_(std::move(log_path)) {
-  args.insert(args.begin(), imud_binary());
+ImudProcess::ImudProcess(std::vector<std::string> args, std::string log_path)
+    : ImudProcess(imud_binary(), std::move(args), std::move(log_path)) {}
+
+ImudProcess::ImudProcess(const std::string& program, std::vector<std::string> args, std::string log_path)
+    : log_path_(std::move(log_path)) {
+  args.insert(args.begin(), program);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -40,6 +40,8 @@ class ImudProcess {
  public:
   /// Starts imud with `args`, stdout and stderr into `log_path`.
   ImudProcess(std::vector<std::string> args, std::string log_path);
+  /// Starts another program (imuctl) the same way.
+  ImudProcess(const std::string& program, std::vector<std::string> args, std::string log_path);
   ~ImudProcess();  // SIGKILL if still running
 
   /// Waits for "listening on HOST:PORT" in the log; returns the port (0 when it did not appear).
@@ -57,6 +59,7 @@ class ImudProcess {
 };
 
 std::string imud_binary();
+std::string imuctl_binary();
 
 /// A connected client that has read the VERSION banner.
 struct Client {
