@@ -2,36 +2,18 @@
 
 #include "imud/drivers/replay_source.hpp"
 #include "imud/drivers/serial_source.hpp"
-
-#if __has_include("imud/drivers/sim_source.hpp")
 #include "imud/drivers/sim_source.hpp"
-#define IMUD_HAVE_SIM_SOURCE 1
-#else
-#define IMUD_HAVE_SIM_SOURCE 0
-#endif
 
 #include <stdexcept>
 
 namespace imud::drivers {
 
-std::vector<std::string> supported_schemes() {
-#if IMUD_HAVE_SIM_SOURCE
-  return {"sim", "replay"};
-#else
-  return {"replay"};
-#endif
-}
+std::vector<std::string> supported_schemes() { return {"sim", "replay", "serial"}; }
 
 std::unique_ptr<Source> open_source(const DeviceUri& uri) {
   if (uri.scheme == "replay")
     return std::make_unique<ReplaySource>(uri.text, uri.path, parse_replay_options(uri));
-  if (uri.scheme == "sim") {
-#if IMUD_HAVE_SIM_SOURCE
-    return make_sim_source(uri);
-#else
-    throw std::invalid_argument("device '" + uri.text + "': the simulator source is not built into this imud");
-#endif
-  }
+  if (uri.scheme == "sim") return make_sim_source(uri);
   if (uri.scheme == "serial") return make_serial_source(uri);
   if (uri.scheme == "hid")
     throw std::invalid_argument("device '" + uri.text + "': " + uri.scheme + " devices are not supported yet");

@@ -1,5 +1,7 @@
 #include "imud/drivers/open_source.hpp"
 
+#include "imud/drivers/serial_source.hpp"
+
 #include "imud/formats/format_error.hpp"
 
 #include <gtest/gtest.h>
@@ -24,9 +26,22 @@ TEST(OpenSource, UnknownSchemeListsTheKnownOnes) {
   EXPECT_NE(e.find("replay:"), std::string::npos) << e;
 }
 
-TEST(OpenSource, SerialAndHidAreNotSupportedYet) {
-  EXPECT_NE(error_of("serial:/dev/ttyUSB0?baud=115200").find("not supported yet"), std::string::npos);
+TEST(OpenSource, HidIsNotSupportedYet) {
   EXPECT_NE(error_of("hid:046d:c52b").find("not supported yet"), std::string::npos);
+}
+
+TEST(OpenSource, AMissingSerialPortOpensAndWaitsForTheDevice) {
+  // Unplugged is a normal state for a serial device: the source exists, is not connected, and keeps
+  // retrying (see serial_source.hpp) instead of failing the daemon's start.
+  const auto source = open_source(parse_device_uri("serial:/nonexistent/ttyIMU?baud=115200&protocol=witmotion"));
+  ASSERT_NE(source, nullptr);
+  auto* serial = dynamic_cast<SerialSource*>(source.get());
+  ASSERT_NE(serial, nullptr);
+  EXPECT_FALSE(serial->connected());
+}
+
+TEST(OpenSource, BadSerialParameterNamesIt) {
+  EXPECT_NE(error_of("serial:/dev/ttyUSB0?bawd=9600").find("bawd"), std::string::npos);
 }
 
 TEST(OpenSource, ReplayOfAMissingFileSaysWhichFile) {
