@@ -3,13 +3,16 @@ function(imud_add_test_suite name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
   imud_target_defaults(${name})
+  # Every suite includes GoogleTest and most include Eigen: parse them once per suite, not per file.
+  target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>)
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen)
   target_compile_definitions(${name} PRIVATE
     IMUD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     IMUD_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(suite fusion formats sim serial)
+foreach(suite fusion fusion_data formats sim serial)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)  # TEMP while suites are written
     add_subdirectory(${suite})
   endif()
