@@ -34,35 +34,50 @@ void ComplementaryFilter::restart_after_gap() {
   integrator_.reset();
 }
 
-double ComplementaryFilter::heading_error(const Vec3& mag_body, const Vec3& up_body, bool in_startup) {
-  const double norm = mag_body.norm();
-  if (!(norm > 0.0)) return 0.0;
-  const double dip = std::asin(std::clamp(-mag_body.dot(up_body) / norm, -1.0, 1.0));
+double ComplementaryFilter::heading_error(const Vec3& mag_body, const Vec3& up_body,
+                                          const Vec3& mag_world, bool in_startup) {
+  const double norm2 = mag_body.squaredNorm();
+  if (!(norm2 > 0.0)) return 0.0;
+  const double norm = std::sqrt(norm2);
+  // sin(dip): the dip angle is only needed as an angle while the reference is being averaged; the
+  // tolerance test compares sines against bounds precomputed from the reference (sin is monotonic
+  // on [−π/2, π/2]), so the steady state needs no asin.
+  const double sin_dip = std::clamp(-mag_body.dot(up_body) / norm, -1.0, 1.0);
   ComplementaryState& s = state_;
   if (in_startup || !s.has_mag_reference) {
     // The reference is the mean field of the start-up phase.
+    const double dip = std::asin(sin_dip);
     s.mag_startup_weight += 1.0;
     const double w = 1.0 / s.mag_startup_weight;
     s.mag_reference_norm_uT += w * (norm - s.mag_reference_norm_uT);
     s.mag_reference_dip_rad += w * (dip - s.mag_reference_dip_rad);
     s.has_mag_reference = true;
+    dip_bounds_for_reference_rad_ = std::numeric_limits<double>::quiet_NaN();  // stale now
   } else {
     const bool norm_bad = params_.mag_norm_tolerance_uT &&
                           std::abs(norm - s.mag_reference_norm_uT) > *params_.mag_norm_tolerance_uT;
-    const bool dip_bad = params_.mag_dip_tolerance_rad &&
-                         std::abs(dip - s.mag_reference_dip_rad) > *params_.mag_dip_tolerance_rad;
+    bool dip_bad = false;
+    if (params_.mag_dip_tolerance_rad) {
+      if (s.mag_reference_dip_rad != dip_bounds_for_reference_rad_) {  // also after set_state()
+        constexpr double kHalfPi = 1.5707963267948966;
+        const double tol = *params_.mag_dip_tolerance_rad;
+        dip_bounds_for_reference_rad_ = s.mag_reference_dip_rad;
+        sin_dip_low_ = std::sin(std::max(-kHalfPi, s.mag_reference_dip_rad - tol));
+        sin_dip_high_ = std::sin(std::min(kHalfPi, s.mag_reference_dip_rad + tol));
+      }
+      dip_bad = sin_dip < sin_dip_low_ || sin_dip > sin_dip_high_;
+    }
     if (norm_bad || dip_bad) {
       status_ |= kStatusMagDisturbed;
       return 0.0;
     }
   }
-  // Field in the world frame; only its horizontal part matters for heading.
-  const Vec3 m_world = s.q_world_body * mag_body;
-  const double horizontal = std::hypot(m_world.x(), m_world.y());
-  if (!(horizontal > 1e-3 * norm)) return 0.0;
+  // Only the field's horizontal part in the world frame matters for heading.
+  const double horizontal2 = mag_world.x() * mag_world.x() + mag_world.y() * mag_world.y();
+  if (!(horizontal2 > 1e-6 * norm2)) return 0.0;
   // sin of the angle from north (+y) to the field, positive when the field points east of north;
   // turning about +z by that much brings it back to north.
-  return m_world.x() / horizontal;
+  return mag_world.x() / std::sqrt(horizontal2);
 }
 
 void ComplementaryFilter::update(const FilterStep& step) {
@@ -70,35 +85,45 @@ void ComplementaryFilter::update(const FilterStep& step) {
   ComplementaryState& s = state_;
   const bool in_startup = s.time_since_start_s < params_.startup_s;
   const double gain_factor = in_startup ? params_.startup_gain_factor : 1.0;
-  const Quat& q = s.q_world_body;
-  // Predicted world up in the body frame: third row of R(q).
-  const Vec3 up_body(2.0 * (q.x() * q.z() - q.w() * q.y()), 2.0 * (q.y() * q.z() + q.w() * q.x()),
-                     1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()));
+  // R(q) once: its rows are the world axes in body coordinates, so up_body is the third row, world
+  // vectors are R v_body and body vectors Rᵀ v_world, cheaper than three quaternion rotations.
+  const Mat3 R = s.q_world_body.toRotationMatrix();
+  const Vec3 up_body = R.row(2).transpose();
 
   Vec3 error_accel = Vec3::Zero();
   bool accel_used = false;
   if (step.accel_m_s2) {
     const Vec3& a = *step.accel_m_s2;
     const double n2 = a.squaredNorm();
-    if (n2 >= accel_norm_low2_ && n2 <= accel_norm_high2_ && n2 > 0.0) {
-      if (params_.accel_lowpass_tau_s) {
-        const Vec3 a_world = q * a;
-        if (!s.has_accel_lp || in_startup) {
-          // Raw readings during start-up: the low-pass would otherwise remember the wrong start.
-          s.accel_world_lp_m_s2 = a_world;
-          s.has_accel_lp = true;
-        } else {
-          if (step.dt_s != cached_dt_s_) {
-            cached_dt_s_ = step.dt_s;
-            cached_alpha_ = -std::expm1(-step.dt_s / *params_.accel_lowpass_tau_s);
-          }
-          s.accel_world_lp_m_s2 += cached_alpha_ * (a_world - s.accel_world_lp_m_s2);
-        }
-        // e = â × v̂ in the body is R⁻¹ (R â × ẑ); with the filtered world reading for R â.
-        const Vec3 lp = s.accel_world_lp_m_s2.normalized();
-        error_accel = q.conjugate() * Vec3(lp.y(), -lp.x(), 0.0);
+    const bool norm_ok = n2 >= accel_norm_low2_ && n2 <= accel_norm_high2_ && n2 > 0.0;
+    if (params_.accel_lowpass_tau_s && n2 > 0.0) {
+      // Every reading goes into the low-pass, also those the rejection keeps from correcting:
+      // kinetic acceleration averages out only over all samples of a movement (it integrates to the
+      // velocity change). Filtering only the readings near 1 g kept a biased subset, the slow parts
+      // of the motion and readings near −1 g (a norm test cannot see the direction), and pulled
+      // the filter away from gravity (BROAD trial 16: 80° with a 5 m/s² rejection).
+      const Vec3 a_world = R * a;
+      if (!s.has_accel_lp || in_startup) {
+        // Raw readings during start-up: the low-pass would otherwise remember the wrong start.
+        s.accel_world_lp_m_s2 = a_world;
+        s.has_accel_lp = true;
       } else {
-        error_accel = (a / std::sqrt(n2)).cross(up_body);
+        if (step.dt_s != cached_dt_s_) {
+          cached_dt_s_ = step.dt_s;
+          cached_alpha_ = -std::expm1(-step.dt_s / *params_.accel_lowpass_tau_s);
+        }
+        s.accel_world_lp_m_s2 += cached_alpha_ * (a_world - s.accel_world_lp_m_s2);
+      }
+    }
+    if (norm_ok) {
+      if (params_.accel_lowpass_tau_s) {
+        // e = â × v̂ in the body is Rᵀ (R â × ẑ), with the filtered world reading for R â:
+        // (l × ẑ) / ‖l‖ = (l_y, −l_x, 0) / ‖l‖.
+        const Vec3& lp = s.accel_world_lp_m_s2;
+        const double inv_norm = 1.0 / std::sqrt(lp.squaredNorm());
+        error_accel = (lp.y() * inv_norm) * R.row(0).transpose() - (lp.x() * inv_norm) * R.row(1).transpose();
+      } else {
+        error_accel = (a * (1.0 / std::sqrt(n2))).cross(up_body);
       }
       accel_used = true;
     } else {
@@ -110,7 +135,7 @@ void ComplementaryFilter::update(const FilterStep& step) {
 
   double error_heading = 0.0;
   if (step.mag_uT) {
-    error_heading = heading_error(*step.mag_uT, up_body, in_startup);
+    error_heading = heading_error(*step.mag_uT, up_body, R * *step.mag_uT, in_startup);
     if (status_ & kStatusMagDisturbed) {
       s.mag_rejected_s += step.dt_s;
       if (params_.mag_reacquire_s && s.mag_rejected_s >= *params_.mag_reacquire_s) {

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <numbers>
 
 namespace imud::fusion {
@@ -176,17 +177,57 @@ TEST(ComplementaryFilter, RejectsLinearAccelerationAndMagneticDisturbance) {
   TrackerConfig c;
   c.complementary.accel_rejection_m_s2 = 1.0;
   Tracker t(c);
-  // 20–25 s: 6 m/s² of sideways kinetic acceleration; 30–40 s: a 40 µT magnet near the sensor.
-  auto kinetic = [](double s) -> Vec3 { return s >= 20 && s < 25 ? Vec3(6.0, 0, 0) : Vec3(Vec3::Zero()); };
+  // 20–25 s: the device moved back and forth sideways, 6 m/s² peak at 1 Hz (a movement that starts
+  // and ends at rest, as hand-held ones do: the world-frame low-pass averages it out, which a
+  // constant push lasting seconds would defeat); 30–40 s: a 40 µT magnet near the sensor.
+  auto kinetic = [](double s) -> Vec3 {
+    return s >= 20 && s < 25 ? Vec3(6.0 * std::sin(2.0 * std::numbers::pi * (s - 20.0)), 0, 0) : Vec3(Vec3::Zero());
+  };
   auto magnet = [](double s, ImuSample& smp) {
     if (s >= 30 && s < 40) *smp.mag_uT += Vec3(40, -10, 5);
   };
   const RunStats st = run(t, sensors, [&](double s) { return dm.q(s); }, [&](double s) { return dm.w(s); },
                           200.0, 50.0, 3.0, kinetic, magnet);
-  EXPECT_GE(t.counters().accel_rejected, 5u * 200u * 9u / 10u);
+  // ‖a‖ = √(g² + (6 sin)²) exceeds g + 1 m/s² while |sin| > 0.757: 45% of the burst's 1000 samples.
+  EXPECT_GE(t.counters().accel_rejected, 400u);
+  EXPECT_LE(t.counters().accel_rejected, 500u);
   EXPECT_GE(t.counters().mag_disturbed, 10u * 200u * 9u / 10u);
   EXPECT_LT(st.rms_inclination_deg, 0.7);
   EXPECT_LT(st.rms_heading_deg, 1.5);
+}
+
+// A vigorous back-and-forth translation, up and down and sideways, with the body held still at a
+// known tilt: kinetic acceleration a(t) = A sin(2π f t) along (1, 0, 1)/√2 in the world, A = 2.5 g,
+// f = 2 Hz, for 10 s (zero mean: the body ends where it started, at rest). Many readings then have a
+// norm near 1 g, among them some pointing down (A sin ≈ −2g along the vertical part). The truth is
+// the tilt, so the inclination error of the filter is known exactly.
+double inclination_rms_under_shaking(std::optional<double> rejection_m_s2) {
+  const Quat q_true(Eigen::AngleAxisd(0.4, Vec3(1.0, 0.5, 0.0).normalized()));
+  SensorModel sensors;  // ideal sensors: any error is the filter's
+  TrackerConfig c;
+  c.initial_q_world_body = q_true;
+  c.complementary.accel_rejection_m_s2 = rejection_m_s2;
+  Tracker tracker(c);
+  const Vec3 direction = Vec3(1.0, 0.0, 1.0).normalized();
+  auto kinetic = [&](double t) -> Vec3 {
+    if (t < 5.0 || t >= 15.0) return Vec3::Zero();
+    return 2.5 * kStandardGravity_m_s2 * std::sin(2.0 * std::numbers::pi * 2.0 * (t - 5.0)) * direction;
+  };
+  const RunStats st = run(tracker, sensors, [&](double) { return q_true; },
+                          [](double) { return Vec3(Vec3::Zero()); }, 200.0, 25.0, 5.0, kinetic);
+  return st.rms_inclination_deg;
+}
+
+TEST(ComplementaryFilter, AccelRejectionKeepsInclinationUnderZeroMeanShaking) {
+  const double without = inclination_rms_under_shaking(std::nullopt);
+  const double with_rejection = inclination_rms_under_shaking(5.0);
+  // The world-frame low-pass averages the shaking out; rejection must not undo that (it did when
+  // rejected readings were kept out of the low-pass: the accepted subset is not zero-mean).
+  // (Before that fix: 1.35° without, 19.2° with.) The bound leaves room for the ripple a 3 s
+  // low-pass lets through at 2.5 g.
+  EXPECT_LT(without, 2.0);
+  EXPECT_LT(with_rejection, 2.0);
+  EXPECT_LE(with_rejection, without + 0.05);
 }
 
 TEST(ComplementaryFilter, StateRoundTrip) {

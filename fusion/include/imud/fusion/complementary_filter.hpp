@@ -9,7 +9,9 @@
 // Correction: ω = ω_gyro + k_P (e_g + e_m) + b_I with b_I' = k_I (e_g + e_m) (clamped), i.e. the
 // integral term is a slowly adapting bias correction; the tracker reports it within gyro_bias.
 // Kinetic acceleration: the accelerometer is low-passed in the world frame, where gravity is fixed
-// (accel_lowpass_tau_s); optionally, readings whose norm is off 1 g are rejected. A magnetometer whose norm or dip angle is off the reference is not used
+// (accel_lowpass_tau_s); optionally, no gravity correction is made while the reading's norm is off
+// 1 g (the low-pass still takes the reading). A magnetometer whose norm or dip angle is off the
+// reference is not used
 // (the reference is the field seen during the start-up phase). A field that stays "disturbed" for
 // mag_reacquire_s becomes the new reference (the disturbance is the environment now).
 // Start-up: for startup_s after initialize() or a gap the proportional gains are multiplied by
@@ -18,6 +20,7 @@
 #include "imud/fusion/filter.hpp"
 #include "imud/fusion/integrators.hpp"
 
+#include <limits>
 #include <optional>
 
 namespace imud::fusion {
@@ -38,9 +41,10 @@ struct ComplementaryParams {
   /// out over τ (shaking, back-and-forth translation) cancel, while gravity, fixed in the world,
   /// passes (VQF's idea). Default 3; nullopt: raw readings.
   std::optional<double> accel_lowpass_tau_s = 3.0;
-  /// Accelerometer used only when | ‖a‖ − g | ≤ this [m/s²]. Off by default: with the world-frame
-  /// low-pass, rejecting readings made every BROAD trial worse (the filtered gravity then misses
-  /// the samples of fast motion and is biased toward the slow ones).
+  /// Gravity correction applied only while the current reading's norm is within this of 1 g:
+  /// | ‖a‖ − g | ≤ this [m/s²] (5 accepts 4.8 to 14.8 m/s²; a norm test cannot tell +g from −g).
+  /// The world-frame low-pass still takes every reading. Off by default: on BROAD it costs a little
+  /// (mean total 2.63° at 5 m/s², 2.71° at 2 m/s², against 2.54° off).
   std::optional<double> accel_rejection_m_s2;
   /// Magnetometer used only when | ‖m‖ − reference | ≤ this [µT]; default 8; nullopt: no check.
   std::optional<double> mag_norm_tolerance_uT = 8.0;
@@ -88,7 +92,8 @@ class ComplementaryFilter final : public OrientationFilter {
 
  private:
   /// Heading error about world z [rad-ish: sin of the angle], 0 when the field is not used.
-  double heading_error(const Vec3& mag_body_uT, const Vec3& up_body, bool in_startup);
+  double heading_error(const Vec3& mag_body_uT, const Vec3& up_body, const Vec3& mag_world_uT,
+                       bool in_startup);
 
   ComplementaryParams params_;
   // Derived once from params_.
@@ -97,6 +102,10 @@ class ComplementaryFilter final : public OrientationFilter {
   double integral_gain_per_s2_ = 0.0;
   double cached_dt_s_ = -1.0;  // the low-pass coefficient is recomputed only when dt changes
   double cached_alpha_ = 1.0;
+  // sin of the dip tolerance bounds, for the reference dip they were computed from (NaN: none).
+  double dip_bounds_for_reference_rad_ = std::numeric_limits<double>::quiet_NaN();
+  double sin_dip_low_ = -1.0;
+  double sin_dip_high_ = 1.0;
 
   ComplementaryState state_;
   Integrator integrator_;

@@ -1,0 +1,147 @@
+// The complementary filter on BROAD trials, scored with BROAD's metric (metrics.hpp), against bounds a
+// little above the scores it had when this test was written (see the table in the commit history):
+// a change that makes the filter worse on real data fails here. The metric itself is checked first
+// against BROAD's definition, written out again below without Eigen's quaternion algebra.
+#include "imud/formats/euroc_csv.hpp"
+#include "imud/formats/line_reader.hpp"
+#include "imud/formats/number_text.hpp"
+#include "imud/formats/tum_trajectory.hpp"
+#include "imud/fusion/metrics.hpp"
+#include "imud/fusion/tracker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace imud::fusion {
+namespace {
+
+const std::string kBroadDir = std::string(IMUD_SOURCE_DIR) + "/../shared/datasets/broad/";
+
+struct Trial {
+  std::vector<StampedOrientation> truth;
+  std::vector<TimeRange> ranges;
+  std::string imu_path;
+};
+
+std::optional<Trial> load_trial(const std::string& name) {
+  Trial t;
+  t.imu_path = kBroadDir + name + ".imu.csv";
+  const std::string truth_path = kBroadDir + name + ".truth.tum";
+  const std::string ranges_path = kBroadDir + name + ".movement.csv";
+  for (const auto& p : {t.imu_path, truth_path, ranges_path})
+    if (!std::filesystem::exists(p)) return std::nullopt;
+  for (const auto& pose : formats::read_tum_file(truth_path))
+    t.truth.push_back({pose.timestamp_ns, pose.q_world_body});
+  formats::LineReader lines(ranges_path);
+  std::string_view line;
+  while (lines.next(line)) {
+    if (line.empty() || line.front() == '#') continue;
+    std::string_view f[2];
+    if (formats::split_fields(line, ',', f, 2) != 2) continue;
+    t.ranges.push_back({*formats::parse_int64(f[0]), *formats::parse_int64(f[1])});
+  }
+  return t;
+}
+
+/// Runs the tracker over the trial's samples up to `until_ns` (all when nullopt).
+std::vector<StampedOrientation> run_tracker(const Trial& trial, const TrackerConfig& config,
+                                            std::optional<std::int64_t> until_ns = std::nullopt) {
+  Tracker tracker(config);
+  formats::EurocCsvReader reader(trial.imu_path);
+  std::vector<StampedOrientation> out;
+  ImuSample sample;
+  while (reader.next(sample)) {
+    if (until_ns && sample.timestamp_ns > *until_ns) break;
+    if (const auto e = tracker.update(sample)) out.push_back({e->timestamp_ns, e->q_world_body});
+  }
+  return out;
+}
+
+// BROAD's metric as broad_utils.py states it, on plain [w, x, y, z] arrays: e = q_est ⊗ q_truth⁻¹
+// (unit quaternions, so the inverse is the conjugate), total 2 acos|e_w|, heading 2 atan|e_z / e_w|,
+// inclination 2 acos √(e_w² + e_z²).
+using Wxyz = std::array<double, 4>;
+Wxyz unit(const Wxyz& q) {
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  return {q[0] / n, q[1] / n, q[2] / n, q[3] / n};
+}
+Wxyz hamilton(const Wxyz& a, const Wxyz& b) {
+  return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+          a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+          a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+          a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+}
+std::array<double, 3> broad_errors_rad(const Wxyz& est, const Wxyz& truth) {
+  const Wxyz t = unit(truth);
+  const Wxyz e = hamilton(unit(est), {t[0], -t[1], -t[2], -t[3]});
+  const double w = std::min(1.0, std::abs(e[0]));
+  return {2.0 * std::acos(w), 2.0 * std::atan(std::abs(e[3] / e[0])),
+          2.0 * std::acos(std::min(1.0, std::sqrt(e[0] * e[0] + e[3] * e[3])))};
+}
+
+TEST(BroadRegression, MetricMatchesBroadDefinitionOnTrialRows) {
+  const auto trial = load_trial("02_undisturbed_slow_rotation_B");
+  if (!trial) GTEST_SKIP() << "BROAD trial 02 not found under " << kBroadDir;
+  const auto estimate = run_tracker(*trial, TrackerConfig{}, 60'000'000'000);
+  int checked = 0;
+  for (std::size_t k = 0; k < estimate.size() && k < trial->truth.size(); k += 1999) {
+    const Quat& qe = estimate[k].q_world_body;
+    const Quat& qt = trial->truth[k].q_world_body;
+    ASSERT_EQ(estimate[k].timestamp_ns, trial->truth[k].timestamp_ns);
+    if (!qt.coeffs().allFinite()) continue;
+    const auto expected = broad_errors_rad({qe.w(), qe.x(), qe.y(), qe.z()}, {qt.w(), qt.x(), qt.y(), qt.z()});
+    const OrientationError got = orientation_error(qe, qt);
+    EXPECT_NEAR(got.total_rad, expected[0], 1e-9) << k;
+    EXPECT_NEAR(got.heading_rad, expected[1], 1e-9) << k;
+    EXPECT_NEAR(got.inclination_rad, expected[2], 1e-9) << k;
+    ++checked;
+  }
+  EXPECT_GE(checked, 5);
+}
+
+struct Scores {
+  double total_deg, heading_deg, inclination_deg;
+};
+
+Scores score(const Trial& trial, const std::vector<StampedOrientation>& estimate) {
+  const TrajectoryErrors r = compare_trajectories(estimate, trial.truth, trial.ranges, 1'000'000);
+  EXPECT_GT(r.matched, 1000u);
+  return {r.total_rmse_deg, r.heading_rmse_deg, r.inclination_rmse_deg};
+}
+
+TEST(BroadRegression, SlowRotationTrial02) {
+  const auto trial = load_trial("02_undisturbed_slow_rotation_B");
+  if (!trial) GTEST_SKIP() << "BROAD trial 02 not found under " << kBroadDir;
+  const Scores s = score(*trial, run_tracker(*trial, TrackerConfig{}));
+  // At the time of writing: 1.149 / 1.018 / 0.535 (the full trial, as in the BROAD table).
+  EXPECT_LT(s.total_deg, 1.3);
+  EXPECT_LT(s.heading_deg, 1.15);
+  EXPECT_LT(s.inclination_deg, 0.6);
+}
+
+TEST(BroadRegression, FastTranslationTrial16WithAccelRejection) {
+  // The first 80 s (the movement starts at 35 s): vigorous translation, with the accelerometer
+  // rejection on, which once let the low-pass drift off gravity here (tens of degrees).
+  const auto trial = load_trial("16_undisturbed_fast_translation_B");
+  if (!trial) GTEST_SKIP() << "BROAD trial 16 not found under " << kBroadDir;
+  TrackerConfig config;
+  config.complementary.accel_rejection_m_s2 = 5.0;
+  const Scores s = score(*trial, run_tracker(*trial, config, 80'000'000'000));
+  std::printf("trial 16 (to 80 s, rejection 5 m/s^2): total %.3f heading %.3f inclination %.3f deg\n",
+              s.total_deg, s.heading_deg, s.inclination_deg);
+  // At the time of writing: 1.403 / 0.665 / 1.236.
+  EXPECT_LT(s.total_deg, 1.6);
+  EXPECT_LT(s.heading_deg, 0.8);
+  EXPECT_LT(s.inclination_deg, 1.4);
+}
+
+}  // namespace
+}  // namespace imud::fusion
