@@ -5,3 +5,10 @@ add_executable(imud_fusion_bench
 )
 target_link_libraries(imud_fusion_bench PRIVATE imud::fusion benchmark::benchmark_main)
 imud_target_defaults(imud_fusion_bench)
+
+# imud under load, from outside (latency p50/p99, CPU, RSS, replay throughput): bench/daemon_load.sh.
+# `ninja daemon_load` runs it on the binaries of this build (use a Release build for numbers).
+add_custom_target(daemon_load
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon_load.sh --no-build -b ${PROJECT_BINARY_DIR}
+  USES_TERMINAL)
+add_dependencies(daemon_load imud imuctl imud_probe)

@@ -4,11 +4,11 @@
 // by the simulator's clock (starting at 0).
 //   ?speed=1 (default) paced to real time; ?speed=N N times faster; ?speed=max as fast as possible
 //   ?rate=HZ IMU sample rate   ?seed=N noise seed   ?ideal=1 noise-free   ?duration=S stop after S s
-//   ?burst_ms=N delivery interval (default 5; 0: every sample at its own time)
+//   ?burst_ms=N delivery interval (default 10; 0: every sample at its own time)
 // Paced samples are delivered in bursts, as a USB IMU delivers packets: a sample is due at
 // start + t / speed, and becomes readable at the first burst tick (start + k · burst_ms) at or
 // after that, together with every other sample due by then. So a 1 kHz simulator wakes its reader
-// 200 times a second (with the default 5 ms), not 1000, and the reader handles a batch per wakeup.
+// 100 times a second (with the default 10 ms), not 1000, and the reader handles a batch per wakeup.
 // A scenario whose run.duration is "forever" (all built-ins) never ends; a bounded one ends with
 // ReadStatus::end.
 
@@ -34,7 +34,7 @@ struct SimSourceOptions {
   std::optional<std::uint64_t> seed;
   bool ideal = false;
   std::optional<double> duration_s;
-  std::chrono::milliseconds burst{5};  // delivery interval of paced samples; 0: one at a time
+  std::chrono::milliseconds burst{10};  // delivery interval of paced samples; 0: one at a time
 };
 
 /// Reads the URI's parameters; throws std::invalid_argument naming the URI for bad values or
