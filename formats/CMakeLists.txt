@@ -3,6 +3,7 @@ add_library(imud_formats
   src/number_text.cpp
   src/euroc_csv.cpp
   src/tum_trajectory.cpp
+  src/text_file_writer.cpp
 )
 add_library(imud::formats ALIAS imud_formats)
 target_include_directories(imud_formats PUBLIC include)

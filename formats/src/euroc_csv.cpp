@@ -3,15 +3,12 @@
 #include "imud/formats/format_error.hpp"
 #include "imud/formats/number_text.hpp"
 
-#include <cerrno>
-#include <cstring>
 #include <limits>
 
 namespace imud::formats {
 
 namespace {
 constexpr std::size_t kMaxFields = 10;
-constexpr std::size_t kFlushBytes = 1 << 16;
 }  // namespace
 
 EurocCsvReader::EurocCsvReader(const std::string& path, CsvReadOptions options)
@@ -50,40 +47,30 @@ bool EurocCsvReader::next(fusion::ImuSample& sample) {
   return false;
 }
 
-EurocCsvWriter::EurocCsvWriter(const std::string& path, bool with_mag)
-    : file_(std::fopen(path.c_str(), "wb"), &std::fclose), with_mag_(with_mag), path_(path) {
-  if (!file_) throw FormatError(path, 0, std::string("cannot create: ") + std::strerror(errno));
-  buffer_ =
+EurocCsvWriter::EurocCsvWriter(const std::string& path, bool with_mag) : out_(path), with_mag_(with_mag) {
+  std::string& buffer = out_.buffer();
+  buffer =
       "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
       "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]";
-  if (with_mag_) buffer_ += ",m_RS_S_x [uT],m_RS_S_y [uT],m_RS_S_z [uT]";
-  buffer_ += '\n';
+  if (with_mag_) buffer += ",m_RS_S_x [uT],m_RS_S_y [uT],m_RS_S_z [uT]";
+  buffer += '\n';
 }
 
-EurocCsvWriter::~EurocCsvWriter() { flush(); }
-
 void EurocCsvWriter::write(const fusion::ImuSample& s) {
-  append_int64(buffer_, s.timestamp_ns);
-  auto put3 = [this](const Eigen::Vector3d& v) {
+  std::string& buffer = out_.buffer();
+  append_int64(buffer, s.timestamp_ns);
+  auto put3 = [&buffer](const Eigen::Vector3d& v) {
     for (int k = 0; k < 3; ++k) {
-      buffer_ += ',';
-      append_double(buffer_, v[k]);
+      buffer += ',';
+      append_double(buffer, v[k]);
     }
   };
   const Eigen::Vector3d nan3 = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   put3(s.gyro_rad_s);
   put3(s.accel_m_s2 ? *s.accel_m_s2 : nan3);
   if (with_mag_) put3(s.mag_uT ? *s.mag_uT : nan3);
-  buffer_ += '\n';
-  if (buffer_.size() >= kFlushBytes) flush();
-}
-
-void EurocCsvWriter::flush() {
-  if (!buffer_.empty()) {
-    std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get());
-    buffer_.clear();
-  }
-  std::fflush(file_.get());
+  buffer += '\n';
+  out_.end_line();
 }
 
 }  // namespace imud::formats

@@ -10,8 +10,6 @@
 namespace imud::formats {
 
 namespace {
-constexpr std::size_t kFlushBytes = 1 << 16;
-
 // Splits on runs of spaces or tabs.
 std::size_t split_whitespace(std::string_view line, std::string_view* fields, std::size_t max) {
   std::size_t count = 0;
@@ -59,43 +57,33 @@ std::vector<TumPose> read_tum_file(const std::string& path) {
   return poses;
 }
 
-TumWriter::TumWriter(const std::string& path, const std::string& header)
-    : file_(std::fopen(path.c_str(), "wb"), &std::fclose) {
-  if (!file_) throw FormatError(path, 0, std::string("cannot create: ") + std::strerror(errno));
+TumWriter::TumWriter(const std::string& path, const std::string& header) : out_(path) {
+  std::string& buffer = out_.buffer();
   if (!header.empty()) {
     std::size_t start = 0;
     while (start <= header.size()) {
       const std::size_t nl = header.find('\n', start);
-      buffer_ += "# ";
-      buffer_.append(header, start, nl == std::string::npos ? std::string::npos : nl - start);
-      buffer_ += '\n';
+      buffer += "# ";
+      buffer.append(header, start, nl == std::string::npos ? std::string::npos : nl - start);
+      buffer += '\n';
       if (nl == std::string::npos) break;
       start = nl + 1;
     }
   }
 }
 
-TumWriter::~TumWriter() { flush(); }
-
 void TumWriter::write(const TumPose& p) {
-  append_ns_as_seconds(buffer_, p.timestamp_ns);
+  std::string& buffer = out_.buffer();
+  append_ns_as_seconds(buffer, p.timestamp_ns);
   const double values[7] = {p.position_m.x(),   p.position_m.y(),   p.position_m.z(),
                             p.q_world_body.x(), p.q_world_body.y(), p.q_world_body.z(),
                             p.q_world_body.w()};
   for (double v : values) {
-    buffer_ += ' ';
-    append_double(buffer_, v);
+    buffer += ' ';
+    append_double(buffer, v);
   }
-  buffer_ += '\n';
-  if (buffer_.size() >= kFlushBytes) flush();
-}
-
-void TumWriter::flush() {
-  if (!buffer_.empty()) {
-    std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get());
-    buffer_.clear();
-  }
-  std::fflush(file_.get());
+  buffer += '\n';
+  out_.end_line();
 }
 
 }  // namespace imud::formats

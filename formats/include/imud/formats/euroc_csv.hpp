@@ -6,10 +6,9 @@
 // blank lines are ignored. Columns are fixed by position, as in those datasets.
 
 #include "imud/formats/line_reader.hpp"
+#include "imud/formats/text_file_writer.hpp"
 #include "imud/fusion/imu_sample.hpp"
 
-#include <cstdio>
-#include <memory>
 #include <string>
 
 namespace imud::formats {
@@ -45,19 +44,14 @@ class EurocCsvReader {
 class EurocCsvWriter {
  public:
   EurocCsvWriter(const std::string& path, bool with_mag);
-  ~EurocCsvWriter();
-  EurocCsvWriter(const EurocCsvWriter&) = delete;
-  EurocCsvWriter& operator=(const EurocCsvWriter&) = delete;
 
   void write(const fusion::ImuSample& sample);
   /// Hands buffered lines to the OS (a crash after this loses nothing written before it).
-  void flush();
+  void flush() { out_.flush(); }
 
  private:
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+  TextFileWriter out_;
   bool with_mag_;
-  std::string buffer_;
-  std::string path_;
 };
 
 }  // namespace imud::formats

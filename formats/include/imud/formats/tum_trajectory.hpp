@@ -6,11 +6,10 @@
 // it is converted here and nowhere else. Lines starting with '#' are comments; "nan" is allowed (the
 // BROAD references use it where markers were lost).
 
+#include "imud/formats/text_file_writer.hpp"
 #include "imud/fusion/rotation.hpp"
 
 #include <cstdint>
-#include <cstdio>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,16 +31,12 @@ class TumWriter {
  public:
   /// `header` lines (without '#') are written first as comments.
   explicit TumWriter(const std::string& path, const std::string& header = {});
-  ~TumWriter();
-  TumWriter(const TumWriter&) = delete;
-  TumWriter& operator=(const TumWriter&) = delete;
 
   void write(const TumPose& pose);
-  void flush();
+  void flush() { out_.flush(); }
 
  private:
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
-  std::string buffer_;
+  TextFileWriter out_;
 };
 
 }  // namespace imud::formats
