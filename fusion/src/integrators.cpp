@@ -22,15 +22,22 @@ std::string_view integrator_name(IntegratorKind kind) {
 
 std::array<std::string_view, 3> integrator_names() { return {"euler", "exponential", "coning"}; }
 
-Quat exp_rotation_vector_fast(const Vec3& v) {
+namespace {
+// The body of exp_rotation_vector_fast, inlined into the integrators (a call there costs as much
+// as the series).
+inline Quat exp_small_step(const Vec3& v) {
   const double theta2 = v.squaredNorm();
   double c;  // cos(θ/2)
   double s;  // sin(θ/2) / θ
   if (theta2 < 1e-2) {
-    // h = θ/2 < 0.05: the next terms are below h^10/10! ≈ 3e-20, under double rounding.
+    // h = θ/2 < 0.05: Taylor series of cos h and sin(h)/(2h) up to h⁸; the first term left out is
+    // below h¹⁰/10! ≈ 3e-20, under double rounding. The coefficients are multiplied, not divided:
+    // a chain of divisions would dominate the step's latency.
+    constexpr double c2 = -1.0 / 2.0, c4 = 1.0 / 24.0, c6 = -1.0 / 720.0, c8 = 1.0 / 40320.0;
+    constexpr double s2 = -1.0 / 6.0, s4 = 1.0 / 120.0, s6 = -1.0 / 5040.0, s8 = 1.0 / 362880.0;
     const double h2 = 0.25 * theta2;
-    c = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0)));
-    s = 0.5 * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0))));
+    c = 1.0 + h2 * (c2 + h2 * (c4 + h2 * (c6 + h2 * c8)));
+    s = 0.5 * (1.0 + h2 * (s2 + h2 * (s4 + h2 * (s6 + h2 * s8))));
   } else {
     const double theta = std::sqrt(theta2);
     c = std::cos(0.5 * theta);
@@ -38,13 +45,25 @@ Quat exp_rotation_vector_fast(const Vec3& v) {
   }
   return Quat(c, s * v.x(), s * v.y(), s * v.z());
 }
+}  // namespace
+
+Quat exp_rotation_vector_fast(const Vec3& v) { return exp_small_step(v); }
 
 namespace {
-// A step that would leave no finite unit quaternion (a finite but absurd rate) keeps the start.
+// Scales q to unit length; a step that would leave no finite unit quaternion (a finite but absurd
+// rate) keeps the start. A product of unit quaternions is unit to a few ulp, so ‖q‖² = 1 + e with
+// tiny e, and 1/√(1 + e) = 1 − e/2 + 3e²/8 − …: for |e| < 1e-8 the first two terms are exact to
+// below 4e-17, without the square root and division on the step's critical path.
 Quat normalized_step(const Quat& q, const Quat& start) {
   const double n2 = q.coeffs().squaredNorm();
-  if (!(n2 > 0.0) || !std::isfinite(n2)) return start;
-  const double inv = 1.0 / std::sqrt(n2);
+  const double excess = n2 - 1.0;
+  double inv;
+  if (std::abs(excess) < 1e-8) {
+    inv = 1.0 - 0.5 * excess;
+  } else {
+    if (!(n2 > 0.0) || !std::isfinite(n2)) return start;
+    inv = 1.0 / std::sqrt(n2);
+  }
   return Quat(q.w() * inv, q.x() * inv, q.y() * inv, q.z() * inv);
 }
 }  // namespace
@@ -56,18 +75,22 @@ Quat integrate_euler(const Quat& q, const Vec3& w, double dt_s) {
                     q.w() * w.x() + q.y() * w.z() - q.z() * w.y(),
                     q.w() * w.y() - q.x() * w.z() + q.z() * w.x(),
                     q.w() * w.z() + q.x() * w.y() - q.y() * w.x());
-  return normalized_step(Quat(q.w() + h * qdot_h.w(), q.x() + h * qdot_h.x(), q.y() + h * qdot_h.y(),
-                              q.z() + h * qdot_h.z()),
+  // q ⊗ [0, ω] is orthogonal to q, so ‖q + h q ⊗ [0, ω]‖² = ‖q‖² (1 + h²‖ω‖²). Dividing by the second
+  // factor uses only ω (it does not wait for q); normalized_step then removes what is left of ‖q‖.
+  const double growth = 1.0 / std::sqrt(1.0 + h * h * w.squaredNorm());
+  const double hg = h * growth;
+  return normalized_step(Quat(growth * q.w() + hg * qdot_h.w(), growth * q.x() + hg * qdot_h.x(),
+                              growth * q.y() + hg * qdot_h.y(), growth * q.z() + hg * qdot_h.z()),
                          q);
 }
 
 Quat integrate_exponential(const Quat& q, const Vec3& w, double dt_s) {
-  return normalized_step(q * exp_rotation_vector_fast(w * dt_s), q);
+  return normalized_step(q * exp_small_step(w * dt_s), q);
 }
 
 Quat integrate_coning(const Quat& q, const Vec3& w0, const Vec3& w1, double dt_s) {
-  const Vec3 phi = 0.5 * dt_s * (w0 + w1) + (dt_s * dt_s / 12.0) * w0.cross(w1);
-  return normalized_step(q * exp_rotation_vector_fast(phi), q);
+  const Vec3 phi = (0.5 * dt_s) * (w0 + w1) + (dt_s * dt_s * (1.0 / 12.0)) * w0.cross(w1);
+  return normalized_step(q * exp_small_step(phi), q);
 }
 
 Quat Integrator::step(const Quat& q, const Vec3& w, double dt_s) {
@@ -76,11 +99,12 @@ Quat Integrator::step(const Quat& q, const Vec3& w, double dt_s) {
     case IntegratorKind::euler: out = integrate_euler(q, w, dt_s); break;
     case IntegratorKind::exponential: out = integrate_exponential(q, w, dt_s); break;
     case IntegratorKind::coning:
-      out = previous_omega_body_rad_s_ ? integrate_coning(q, *previous_omega_body_rad_s_, w, dt_s)
-                                       : integrate_exponential(q, w, dt_s);
+      out = has_previous_rate_ ? integrate_coning(q, previous_omega_body_rad_s_, w, dt_s)
+                               : integrate_exponential(q, w, dt_s);
       break;
   }
   previous_omega_body_rad_s_ = w;
+  has_previous_rate_ = true;
   return out;
 }
 

@@ -44,13 +44,17 @@ Tracker::Tracker(const TrackerConfig& config)
 
 std::optional<Estimate> Tracker::update(const ImuSample& raw) {
   ++counters_.samples_in;
-  ImuSample s = raw;
+  // The sample is copied only when the mounting changes it.
+  ImuSample remapped;
   if (!remap_identity_) {
     const AxisRemap& r = config_.axis_remap;
-    s.gyro_rad_s = r.apply(s.gyro_rad_s);
-    if (s.accel_m_s2) s.accel_m_s2 = r.apply(*s.accel_m_s2);
-    if (s.mag_uT) s.mag_uT = r.apply(*s.mag_uT);
+    remapped.timestamp_ns = raw.timestamp_ns;
+    remapped.host_receive_ns = raw.host_receive_ns;
+    remapped.gyro_rad_s = r.apply(raw.gyro_rad_s);
+    if (raw.accel_m_s2) remapped.accel_m_s2 = r.apply(*raw.accel_m_s2);
+    if (raw.mag_uT) remapped.mag_uT = r.apply(*raw.mag_uT);
   }
+  const ImuSample& s = remap_identity_ ? raw : remapped;
 
   const GuardVerdict v = guard_.check(s, counters_);
   if (!v.accepted) return std::nullopt;
@@ -120,7 +124,10 @@ std::optional<Estimate> Tracker::update(const ImuSample& raw) {
 
   Estimate e;
   e.timestamp_ns = s.timestamp_ns;
-  e.q_world_body = normalized_or_identity(filter_->q_world_body());
+  // The filters keep q unit; normalize only what is not (never publish NaN).
+  const Quat& q = filter_->q_world_body();
+  const double q_norm2 = q.coeffs().squaredNorm();
+  e.q_world_body = std::abs(q_norm2 - 1.0) < 1e-12 ? q : normalized_or_identity(q);
   e.gyro_bias_rad_s = bias_.bias_rad_s() + filter_->filter_bias_rad_s();
   e.omega_body_rad_s = s.gyro_rad_s - e.gyro_bias_rad_s;
   if (accel) e.accel_m_s2 = *accel;

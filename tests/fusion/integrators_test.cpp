@@ -37,6 +37,21 @@ TEST(ExpRotationVectorFast, MatchesAxisAngleAcrossTheSeriesBoundary) {
   }
 }
 
+// The series branch (‖v‖ < 0.1 rad, every step at up to 40 rad/s at 400 Hz) against the closed form
+// cos(θ/2), sin(θ/2) n, densely over the branch: equal to within double rounding.
+TEST(ExpRotationVectorFast, SeriesIsExactToDoubleAcrossItsRange) {
+  const Vec3 axis = Vec3(-0.2, 0.9, 0.4).normalized();
+  for (int k = 0; k <= 1000; ++k) {
+    const double angle = 0.0999999 * k / 1000.0;
+    const Quat q = exp_rotation_vector_fast(angle * axis);
+    const double c = std::cos(angle / 2), s = std::sin(angle / 2);
+    EXPECT_NEAR(q.w(), c, 2.3e-16) << angle;
+    EXPECT_NEAR(q.x(), s * axis.x(), 1e-17 + 2.3e-16 * s) << angle;
+    EXPECT_NEAR(q.y(), s * axis.y(), 1e-17 + 2.3e-16 * s) << angle;
+    EXPECT_NEAR(q.z(), s * axis.z(), 1e-17 + 2.3e-16 * s) << angle;
+  }
+}
+
 // Constant rate about a fixed axis: the exact answer after t is a rotation by |ω| t about ω.
 TEST(Integrators, ConstantRateFixedAxisExactForExponentialAndConing) {
   const Vec3 omega(0.7, -1.9, 3.1);  // |ω| ≈ 3.7 rad/s

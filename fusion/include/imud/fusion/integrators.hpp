@@ -47,13 +47,19 @@ class Integrator {
   /// first step, or after reset()) the coning method falls back to the exponential map.
   Quat step(const Quat& q_world_body, const Vec3& omega_body_rad_s, double dt_s);
   /// Remembers a rate without integrating (the first sample, or the sample after a gap).
-  void set_previous_rate(const Vec3& omega_body_rad_s) { previous_omega_body_rad_s_ = omega_body_rad_s; }
+  void set_previous_rate(const Vec3& omega_body_rad_s) {
+    previous_omega_body_rad_s_ = omega_body_rad_s;
+    has_previous_rate_ = true;
+  }
   /// Forgets the previous rate (across a gap it no longer describes the step's start).
-  void reset() { previous_omega_body_rad_s_.reset(); }
+  void reset() { has_previous_rate_ = false; }
 
  private:
   IntegratorKind kind_;
-  std::optional<Vec3> previous_omega_body_rad_s_;
+  // A flag beside a plain vector rather than std::optional<Vec3>: both are touched on every step,
+  // and this way neither is constructed or destroyed there.
+  Vec3 previous_omega_body_rad_s_ = Vec3::Zero();
+  bool has_previous_rate_ = false;
 };
 
 }  // namespace imud::fusion
