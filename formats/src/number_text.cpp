@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace imud::formats {
@@ -14,7 +15,37 @@ std::string_view trim(std::string_view s) {
 }
 }  // namespace
 
+namespace {
+// Clinger's fast path for the plain decimals that IMU files are made of ("-0.00532674488"): with at
+// most 15 significant digits the digits form an integer m < 2^53 and the number is m / 10^k with
+// k ≤ 15, both exact doubles, so one IEEE division gives the correctly rounded value, the same
+// double from_chars returns. Anything else (exponents, nan, spaces, '+', more digits) returns false
+// and takes the general path.
+bool parse_plain_decimal(std::string_view field, double& value) {
+  static constexpr double kPow10[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                      1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+  const char* p = field.data();
+  const char* const end = p + field.size();
+  const bool negative = p != end && *p == '-';
+  if (negative) ++p;
+  std::uint64_t mantissa = 0;
+  int digits = 0;
+  int fraction_digits = 0;
+  for (; p != end && static_cast<unsigned>(*p - '0') < 10u; ++p, ++digits)
+    mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+  if (p != end && *p == '.') {
+    for (++p; p != end && static_cast<unsigned>(*p - '0') < 10u; ++p, ++digits, ++fraction_digits)
+      mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+  }
+  if (p != end || digits == 0 || digits > 15) return false;
+  const double magnitude = static_cast<double>(mantissa) / kPow10[fraction_digits];
+  value = negative ? -magnitude : magnitude;
+  return true;
+}
+}  // namespace
+
 std::optional<double> parse_double(std::string_view field) {
+  if (double fast = 0.0; parse_plain_decimal(field, fast)) return fast;
   field = trim(field);
   if (!field.empty() && field.front() == '+') field.remove_prefix(1);
   double value = 0.0;
@@ -100,18 +131,18 @@ void append_ns_as_seconds(std::string& out, std::int64_t timestamp_ns) {
 
 std::size_t split_fields(std::string_view line, char sep, std::string_view* fields,
                          std::size_t max_fields) {
+  // memchr from field to field: this runs for every line of every file.
+  const char* p = line.data();
+  const char* const end = p + line.size();
   std::size_t count = 0;
-  std::size_t start = 0;
   for (;;) {
-    const std::size_t pos = line.find(sep, start);
-    const std::string_view f =
-        line.substr(start, pos == std::string_view::npos ? std::string_view::npos : pos - start);
-    if (count < max_fields) fields[count] = f;
+    const auto* hit = static_cast<const char*>(std::memchr(p, sep, static_cast<std::size_t>(end - p)));
+    const char* const stop = hit != nullptr ? hit : end;
+    if (count < max_fields) fields[count] = std::string_view(p, static_cast<std::size_t>(stop - p));
     ++count;
-    if (pos == std::string_view::npos) break;
-    start = pos + 1;
+    if (hit == nullptr) return count;
+    p = hit + 1;
   }
-  return count;
 }
 
 }  // namespace imud::formats
