@@ -13,9 +13,7 @@ function(imud_add_test_suite name)
 endfunction()
 
 foreach(suite fusion fusion_data formats sim serial)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)  # TEMP while suites are written
-    add_subdirectory(${suite})
-  endif()
+  add_subdirectory(${suite})
 endforeach()
 add_subdirectory(daemon)
 add_subdirectory(drivers)
