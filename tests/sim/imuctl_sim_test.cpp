@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -54,8 +55,11 @@ std::string slurp(const std::string& path) {
 }
 
 ImuctlRun run_imuctl(const std::string& args) {
+  // ctest runs these tests in parallel: each test's output files carry its own name.
   const std::string dir = testing::TempDir();
-  const std::string out = dir + "imuctl_sim_stdout.txt", err = dir + "imuctl_sim_stderr.txt";
+  const std::string tag = std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                          "_" + std::to_string(::getpid());
+  const std::string out = dir + "imuctl_sim_" + tag + ".out", err = dir + "imuctl_sim_" + tag + ".err";
   const int status = std::system((kImuctl + " " + args + " >" + out + " 2>" + err).c_str());
   ImuctlRun r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
