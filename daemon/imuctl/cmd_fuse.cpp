@@ -5,6 +5,7 @@
 #include "imud/formats/euroc_csv.hpp"
 #include "imud/formats/format_error.hpp"
 #include "imud/formats/number_text.hpp"
+#include "imud/formats/tum_trajectory.hpp"
 #include "imud/fusion/tracker.hpp"
 
 #include <CLI/CLI.hpp>
@@ -53,78 +54,6 @@ std::optional<fusion::Quat> parse_wxyz(const std::string& text) {
   return q.normalized();
 }
 
-/// The TUM lines of fuse, written faster than TumWriter's shortest round-trip text: a fuse is mostly
-/// text in and text out, and shortest formatting of seven doubles cost more than the tracker. The
-/// position is always zero here, and quaternion components are written with nine decimals (error
-/// ≤ 5e-10 per component, ≤ ~1e-9 rad of rotation, far below any metric's resolution; readers
-/// normalize). Time keeps nine decimals, so nanosecond timestamps survive exactly. Same file
-/// layout as TumWriter: "# " header lines, then "t x y z qx qy qz qw".
-class FuseTumOutput {
- public:
-  FuseTumOutput(const std::string& path, const std::string& header)
-      : file_(std::fopen(path.c_str(), "wb"), &std::fclose), path_(path) {
-    if (!file_) throw formats::FormatError(path, 0, "cannot create the output file");
-    buffer_.reserve(kFlushBytes + 256);
-    buffer_ += "# ";
-    buffer_ += header;
-    buffer_ += '\n';
-  }
-  ~FuseTumOutput() {
-    try {
-      flush();
-    } catch (const formats::FormatError&) {  // run_fuse flushes and reports; never throw here
-    }
-  }
-  FuseTumOutput(const FuseTumOutput&) = delete;
-  FuseTumOutput& operator=(const FuseTumOutput&) = delete;
-
-  void write(std::int64_t timestamp_ns, const fusion::Quat& q) {
-    formats::append_ns_as_seconds(buffer_, timestamp_ns);
-    buffer_ += " 0 0 0";
-    for (const double v : {q.x(), q.y(), q.z(), q.w()}) {
-      buffer_ += ' ';
-      append_nine_decimals(v);
-    }
-    buffer_ += '\n';
-    if (buffer_.size() >= kFlushBytes) flush();
-  }
-
-  void flush() {
-    if (!buffer_.empty() &&
-        std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get()) != buffer_.size())
-      throw formats::FormatError(path_, 0, "write failed");
-    buffer_.clear();
-    std::fflush(file_.get());
-  }
-
- private:
-  static constexpr std::size_t kFlushBytes = 1 << 20;
-
-  void append_nine_decimals(double v) {
-    // Only unit-quaternion components come here; anything else keeps the exact shortest form.
-    if (!(std::abs(v) <= 2.0)) {
-      formats::append_double(buffer_, v);
-      return;
-    }
-    const auto units = static_cast<std::uint64_t>(std::llround(std::abs(v) * 1e9));
-    char text[16];
-    char* p = text;
-    if (v < 0.0 && units != 0) *p++ = '-';
-    *p++ = static_cast<char>('0' + units / 1'000'000'000u);
-    *p++ = '.';
-    std::uint64_t fraction = units % 1'000'000'000u;
-    for (int k = 8; k >= 0; --k) {
-      p[k] = static_cast<char>('0' + fraction % 10u);
-      fraction /= 10u;
-    }
-    buffer_.append(text, static_cast<std::size_t>(p + 9 - text));
-  }
-
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
-  std::string path_;
-  std::string buffer_;
-};
-
 std::shared_ptr<spdlog::logger> logger() {
   auto l = spdlog::get("imuctl");
   return l ? l : spdlog::default_logger();
@@ -169,18 +98,21 @@ int run_fuse(const FuseOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   fusion::Tracker tracker(config);
   formats::EurocCsvReader reader(o.input, formats::CsvReadOptions{o.skip_bad_lines});
-  FuseTumOutput writer(o.output, "imuctl fuse " + o.input + " --filter " + o.filter +
-                                    "; q = q_world_body, world ENU");
+  // Nine decimals instead of the shortest form: a fuse is mostly text in and out, and the error
+  // (<= ~1e-9 rad) is far below any metric's resolution.
+  formats::TumWriter writer(o.output, "imuctl fuse " + o.input + " --filter " + o.filter +
+                                          "; q = q_world_body, world ENU",
+                            formats::TumPrecision::nine_decimals);
   fusion::ImuSample sample;
   std::uint64_t written = 0;
   while (reader.next(sample)) {
     if (o.ignore_mag) sample.mag_uT.reset();
     const auto estimate = tracker.update(sample);
     if (!estimate) continue;
-    writer.write(estimate->timestamp_ns, estimate->q_world_body);
+    writer.write(formats::TumPose{estimate->timestamp_ns, Eigen::Vector3d::Zero(), estimate->q_world_body});
     ++written;
   }
-  writer.flush();
+  if (!writer.flush()) throw formats::FormatError(o.output, 0, "write failed");
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

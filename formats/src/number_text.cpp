@@ -110,6 +110,25 @@ void append_int64(std::string& out, std::int64_t value) {
   out.append(buf, ec == std::errc{} ? ptr : buf);
 }
 
+void append_nine_decimals(std::string& out, double value) {
+  if (!(std::abs(value) <= 2.0)) {
+    append_double(out, value);
+    return;
+  }
+  const auto units = static_cast<std::uint64_t>(std::llround(std::abs(value) * 1e9));
+  char text[16];
+  char* p = text;
+  if (value < 0.0 && units != 0) *p++ = '-';
+  *p++ = static_cast<char>('0' + units / 1'000'000'000u);
+  *p++ = '.';
+  std::uint64_t fraction = units % 1'000'000'000u;
+  for (int k = 8; k >= 0; --k) {
+    p[k] = static_cast<char>('0' + fraction % 10u);
+    fraction /= 10u;
+  }
+  out.append(text, static_cast<std::size_t>(p + 9 - text));
+}
+
 void append_ns_as_seconds(std::string& out, std::int64_t timestamp_ns) {
   // Work in unsigned magnitude so INT64_MIN does not overflow.
   const bool negative = timestamp_ns < 0;

@@ -13,12 +13,13 @@ TextFileWriter::TextFileWriter(const std::string& path) : file_(std::fopen(path.
 
 TextFileWriter::~TextFileWriter() { flush(); }
 
-void TextFileWriter::flush() {
+bool TextFileWriter::flush() {
+  bool ok = true;
   if (!buffer_.empty()) {
-    std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get());
+    ok = std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get()) == buffer_.size();
     buffer_.clear();
   }
-  std::fflush(file_.get());
+  return std::fflush(file_.get()) == 0 && ok;
 }
 
 }  // namespace imud::formats

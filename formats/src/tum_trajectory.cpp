@@ -57,7 +57,8 @@ std::vector<TumPose> read_tum_file(const std::string& path) {
   return poses;
 }
 
-TumWriter::TumWriter(const std::string& path, const std::string& header) : out_(path) {
+TumWriter::TumWriter(const std::string& path, const std::string& header, TumPrecision precision)
+    : out_(path), precision_(precision) {
   std::string& buffer = out_.buffer();
   if (!header.empty()) {
     std::size_t start = 0;
@@ -80,7 +81,11 @@ void TumWriter::write(const TumPose& p) {
                             p.q_world_body.w()};
   for (double v : values) {
     buffer += ' ';
-    append_double(buffer, v);
+    if (precision_ == TumPrecision::nine_decimals) {
+      append_nine_decimals(buffer, v);
+    } else {
+      append_double(buffer, v);
+    }
   }
   buffer += '\n';
   out_.end_line();

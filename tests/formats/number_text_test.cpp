@@ -54,6 +54,20 @@ TEST(NumberText, ParseDoubleAcceptsNanAndRejectsJunk) {
   EXPECT_FALSE(parse_double("1,5"));
 }
 
+TEST(NumberText, NineDecimalsRoundToTheNearestBillionth) {
+  const auto nine = [](double v) {
+    std::string s;
+    append_nine_decimals(s, v);
+    return s;
+  };
+  EXPECT_EQ(nine(0.70710678118654757), "0.707106781");
+  EXPECT_EQ(nine(-0.0000000004), "0.000000000");  // rounds to zero: no "-0"
+  EXPECT_EQ(nine(-0.9999999996), "-1.000000000");
+  EXPECT_EQ(nine(1.0), "1.000000000");
+  EXPECT_EQ(nine(-0.25), "-0.250000000");
+  EXPECT_EQ(nine(12.5), "12.5");  // outside a quaternion's range: exact shortest form
+}
+
 TEST(NumberText, SplitCountsEmptyFields) {
   std::string_view f[4];
   EXPECT_EQ(split_fields("a,,b", ',', f, 4), 3u);

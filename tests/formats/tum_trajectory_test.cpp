@@ -57,5 +57,22 @@ TEST(Tum, WriterRoundTripsTimestampsAndQuaternionOrder) {
   EXPECT_EQ(back[0].q_world_body.coeffs(), p.q_world_body.coeffs());
 }
 
+TEST(Tum, NineDecimalPrecisionKeepsTimeExact) {
+  TempDir dir;
+  const std::string path = dir.file("n.tum");
+  TumPose p;
+  p.timestamp_ns = 1'403'636'579'758'555'392;
+  p.q_world_body = fusion::Quat(0.70710678118654757, 0.0, 0.0, -0.70710678118654757);
+  {
+    TumWriter w(path, {}, TumPrecision::nine_decimals);
+    w.write(p);
+    EXPECT_TRUE(w.flush());
+  }
+  EXPECT_EQ(imud::testing::read_file(path),
+            "1403636579.758555392 0.000000000 0.000000000 0.000000000 0.000000000 0.000000000 "
+            "-0.707106781 0.707106781\n");
+  EXPECT_EQ(read_tum_file(path)[0].timestamp_ns, p.timestamp_ns);
+}
+
 }  // namespace
 }  // namespace imud::formats

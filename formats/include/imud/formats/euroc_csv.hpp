@@ -47,7 +47,7 @@ class EurocCsvWriter {
 
   void write(const fusion::ImuSample& sample);
   /// Hands buffered lines to the OS (a crash after this loses nothing written before it).
-  void flush() { out_.flush(); }
+  bool flush() { return out_.flush(); }
 
  private:
   TextFileWriter out_;

@@ -20,6 +20,9 @@ std::optional<std::int64_t> parse_seconds_to_ns(std::string_view field);
 /// Appends the shortest text that reads back to exactly `value`.
 void append_double(std::string& out, double value);
 void append_int64(std::string& out, std::int64_t value);
+/// Appends |value| <= 2 with exactly nine decimals ("-0.707106781"), much faster than the shortest
+/// form; anything larger or non-finite falls back to append_double. Error <= 5e-10.
+void append_nine_decimals(std::string& out, double value);
 /// Appends ns as seconds with nine decimals, exactly ("-0.000000001" for −1 ns).
 void append_ns_as_seconds(std::string& out, std::int64_t timestamp_ns);
 

@@ -22,7 +22,8 @@ class TextFileWriter {
     if (buffer_.size() >= kFlushBytes) flush();
   }
   /// Hands everything buffered to the OS (a crash after this loses nothing written before it).
-  void flush();
+  /// False when the OS did not take it all (disk full, I/O error).
+  bool flush();
 
  private:
   static constexpr std::size_t kFlushBytes = 1 << 16;

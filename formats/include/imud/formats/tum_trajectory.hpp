@@ -27,16 +27,24 @@ struct TumPose {
 /// Reads a whole TUM file. Throws FormatError with the line number on a malformed line.
 std::vector<TumPose> read_tum_file(const std::string& path);
 
+/// How TumWriter prints numbers. Time always keeps nine decimals (exact to the ns).
+enum class TumPrecision {
+  exact,          // shortest text that reads back to the same double (recordings, simulator truth)
+  nine_decimals,  // quaternion and position with nine decimals: error <= 5e-10, several times faster
+};
+
 class TumWriter {
  public:
   /// `header` lines (without '#') are written first as comments.
-  explicit TumWriter(const std::string& path, const std::string& header = {});
+  explicit TumWriter(const std::string& path, const std::string& header = {},
+                     TumPrecision precision = TumPrecision::exact);
 
   void write(const TumPose& pose);
-  void flush() { out_.flush(); }
+  bool flush() { return out_.flush(); }
 
  private:
   TextFileWriter out_;
+  TumPrecision precision_;
 };
 
 }  // namespace imud::formats
