@@ -50,21 +50,31 @@ inline Quat exp_small_step(const Vec3& v) {
 Quat exp_rotation_vector_fast(const Vec3& v) { return exp_small_step(v); }
 
 namespace {
-// Scales q to unit length; a step that would leave no finite unit quaternion (a finite but absurd
-// rate) keeps the start. A product of unit quaternions is unit to a few ulp, so ‖q‖² = 1 + e with
-// tiny e, and 1/√(1 + e) = 1 − e/2 + 3e²/8 − …: for |e| < 1e-8 the first two terms are exact to
-// below 4e-17, without the square root and division on the step's critical path.
-Quat normalized_step(const Quat& q, const Quat& start) {
-  const double n2 = q.coeffs().squaredNorm();
+// 1/‖q‖ for ‖q‖² = n2 of a quaternion that should be unit. A product of unit quaternions is unit to a
+// few ulp, so n2 = 1 + e with tiny e, and 1/√(1 + e) = 1 − e/2 + 3e²/8 − …: for |e| < 1e-8 the first
+// two terms are exact to below 4e-17, without a square root and a division.
+inline double inverse_norm_of_near_unit(double n2) {
   const double excess = n2 - 1.0;
-  double inv;
-  if (std::abs(excess) < 1e-8) {
-    inv = 1.0 - 0.5 * excess;
-  } else {
-    if (!(n2 > 0.0) || !std::isfinite(n2)) return start;
-    inv = 1.0 / std::sqrt(n2);
-  }
-  return Quat(q.w() * inv, q.x() * inv, q.y() * inv, q.z() * inv);
+  if (std::abs(excess) < 1e-8) return 1.0 - 0.5 * excess;
+  return 1.0 / std::sqrt(n2);
+}
+
+// ‖q‖², summed as a tree so its latency is one multiply and two adds.
+inline double squared_norm(const Quat& q) {
+  return (q.w() * q.w() + q.x() * q.x()) + (q.y() * q.y() + q.z() * q.z());
+}
+
+// q ⊗ dq for a unit dq, scaled to unit length. Quaternion norms multiply, ‖q ⊗ dq‖ = ‖q‖ ‖dq‖, so the
+// scale is worked out from q alone, beside the product instead of after it: the step's critical path
+// (the chain from one q to the next) is one product and one multiply. Each step thus removes the norm
+// error its input carries, and what it adds itself is rounding, removed by the next step. A q with no
+// finite unit length (never produced here) is returned unchanged.
+inline Quat unit_product(const Quat& q, const Quat& dq_unit) {
+  const double n2 = squared_norm(q);
+  if (!(n2 > 0.0) || !std::isfinite(n2) || !dq_unit.coeffs().allFinite()) return q;
+  const double scale = inverse_norm_of_near_unit(n2);
+  const Quat p = q * dq_unit;
+  return Quat(p.w() * scale, p.x() * scale, p.y() * scale, p.z() * scale);
 }
 }  // namespace
 
@@ -75,22 +85,31 @@ Quat integrate_euler(const Quat& q, const Vec3& w, double dt_s) {
                     q.w() * w.x() + q.y() * w.z() - q.z() * w.y(),
                     q.w() * w.y() - q.x() * w.z() + q.z() * w.x(),
                     q.w() * w.z() + q.x() * w.y() - q.y() * w.x());
-  // q ⊗ [0, ω] is orthogonal to q, so ‖q + h q ⊗ [0, ω]‖² = ‖q‖² (1 + h²‖ω‖²). Dividing by the second
-  // factor uses only ω (it does not wait for q); normalized_step then removes what is left of ‖q‖.
+  // q ⊗ [0, ω] is orthogonal to q, so ‖q + h q ⊗ [0, ω]‖² = ‖q‖² (1 + h²‖ω‖²): the scale to unit
+  // length is 1/‖q‖ (from q alone) times 1/√(1 + h²‖ω‖²) (from ω alone), neither waiting for the sum.
+  const double n2 = squared_norm(q);
+  if (!(n2 > 0.0) || !std::isfinite(n2)) return q;
   const double growth = 1.0 / std::sqrt(1.0 + h * h * w.squaredNorm());
-  const double hg = h * growth;
-  return normalized_step(Quat(growth * q.w() + hg * qdot_h.w(), growth * q.x() + hg * qdot_h.x(),
-                              growth * q.y() + hg * qdot_h.y(), growth * q.z() + hg * qdot_h.z()),
-                         q);
+  if (!(growth > 0.0)) return q;  // h²‖ω‖² overflowed: no step is meaningful
+  const double scale = inverse_norm_of_near_unit(n2) * growth;
+  const double hs = h * scale;
+  return Quat(scale * q.w() + hs * qdot_h.w(), scale * q.x() + hs * qdot_h.x(),
+              scale * q.y() + hs * qdot_h.y(), scale * q.z() + hs * qdot_h.z());
 }
 
 Quat integrate_exponential(const Quat& q, const Vec3& w, double dt_s) {
-  return normalized_step(q * exp_small_step(w * dt_s), q);
+  return unit_product(q, exp_small_step(w * dt_s));
 }
 
-Quat integrate_coning(const Quat& q, const Vec3& w0, const Vec3& w1, double dt_s) {
+namespace {
+inline Quat coning_step(const Quat& q, const Vec3& w0, const Vec3& w1, double dt_s) {
   const Vec3 phi = (0.5 * dt_s) * (w0 + w1) + (dt_s * dt_s * (1.0 / 12.0)) * w0.cross(w1);
-  return normalized_step(q * exp_small_step(phi), q);
+  return unit_product(q, exp_small_step(phi));
+}
+}  // namespace
+
+Quat integrate_coning(const Quat& q, const Vec3& w0, const Vec3& w1, double dt_s) {
+  return coning_step(q, w0, w1, dt_s);
 }
 
 Quat Integrator::step(const Quat& q, const Vec3& w, double dt_s) {
@@ -99,11 +118,11 @@ Quat Integrator::step(const Quat& q, const Vec3& w, double dt_s) {
     case IntegratorKind::euler: out = integrate_euler(q, w, dt_s); break;
     case IntegratorKind::exponential: out = integrate_exponential(q, w, dt_s); break;
     case IntegratorKind::coning:
-      out = has_previous_rate_ ? integrate_coning(q, previous_omega_body_rad_s_, w, dt_s)
-                               : integrate_exponential(q, w, dt_s);
+      // Without a previous rate, ω0 = ω1: φ = ω dt, the exponential step, with no branch.
+      out = coning_step(q, has_previous_rate_ ? Vec3(previous_omega_body_rad_s_.head<3>()) : w, w, dt_s);
       break;
   }
-  previous_omega_body_rad_s_ = w;
+  remember(w);
   has_previous_rate_ = true;
   return out;
 }

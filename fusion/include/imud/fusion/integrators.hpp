@@ -48,7 +48,7 @@ class Integrator {
   Quat step(const Quat& q_world_body, const Vec3& omega_body_rad_s, double dt_s);
   /// Remembers a rate without integrating (the first sample, or the sample after a gap).
   void set_previous_rate(const Vec3& omega_body_rad_s) {
-    previous_omega_body_rad_s_ = omega_body_rad_s;
+    remember(omega_body_rad_s);
     has_previous_rate_ = true;
   }
   /// Forgets the previous rate (across a gap it no longer describes the step's start).
@@ -56,9 +56,17 @@ class Integrator {
 
  private:
   IntegratorKind kind_;
-  // A flag beside a plain vector rather than std::optional<Vec3>: both are touched on every step,
-  // and this way neither is constructed or destroyed there.
-  Vec3 previous_omega_body_rad_s_ = Vec3::Zero();
+  void remember(const Vec3& omega_body_rad_s) {
+    previous_omega_body_rad_s_ = Vec4(omega_body_rad_s.x(), omega_body_rad_s.y(), omega_body_rad_s.z(), 0.0);
+  }
+
+  // The previous rate padded to four aligned doubles: written as two 16-byte halves and read back
+  // the same way. A Vec3 was written as 16 + 8 bytes and read as 8 + 16, a load that spans two
+  // stores, which the CPU cannot forward from its store buffer: that stall alone made the coning
+  // step twice as slow as the exponential one. A flag beside it rather than std::optional, so
+  // nothing is constructed or destroyed on a step.
+  using Vec4 = Eigen::Matrix<double, 4, 1>;
+  Vec4 previous_omega_body_rad_s_ = Vec4::Zero();
   bool has_previous_rate_ = false;
 };
 
