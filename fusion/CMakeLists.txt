@@ -9,6 +9,9 @@ add_library(imud_fusion
   src/rest_detector.cpp
   src/filter.cpp
   src/complementary_filter.cpp
+  src/bias_kalman.cpp
+  src/mag_disturbance.cpp
+  src/layered_filter.cpp
   src/tracker.cpp
   src/metrics.cpp
 )

@@ -1,13 +1,14 @@
 #include "imud/fusion/tracker.hpp"
 
 #include "imud/fusion/gyro_filter.hpp"
+#include "imud/fusion/layered_filter.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
 namespace imud::fusion {
 
-std::vector<std::string> known_filter_names() { return {"complementary", "gyro"}; }
+std::vector<std::string> known_filter_names() { return {"complementary", "gyro", "layered"}; }
 
 std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config) {
   if (config.filter == "gyro") return std::make_unique<GyroFilter>(config.integrator);
@@ -15,6 +16,11 @@ std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config) {
     ComplementaryParams p = config.complementary;
     p.integrator = config.integrator;
     return std::make_unique<ComplementaryFilter>(p);
+  }
+  if (config.filter == "layered") {
+    LayeredParams p = config.layered;
+    p.integrator = config.integrator;
+    return std::make_unique<LayeredFilter>(p);
   }
   return nullptr;
 }

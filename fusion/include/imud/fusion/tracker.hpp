@@ -20,6 +20,7 @@
 #include "imud/fusion/imu_sample.hpp"
 #include "imud/fusion/input_guard.hpp"
 #include "imud/fusion/integrators.hpp"
+#include "imud/fusion/layered_filter.hpp"
 #include "imud/fusion/rest_detector.hpp"
 #include "imud/fusion/tracker_counters.hpp"
 
@@ -35,6 +36,8 @@ struct TrackerConfig {
   std::string filter = "complementary";
   /// Parameters of the complementary filter (its integrator is taken from `integrator` below).
   ComplementaryParams complementary;
+  /// Parameters of the layered filter (its integrator is taken from `integrator` below).
+  LayeredParams layered;
   /// Strapdown method of every filter; default coning (see integrators.hpp).
   IntegratorKind integrator = IntegratorKind::coning;
   /// Mounting: body axes from sensor axes (see axis_remap.hpp); default identity.

@@ -1,0 +1,84 @@
+#pragma once
+// Second-order Butterworth low-pass over N channels, for signals sampled one step at a time.
+//
+// Time constant τ: the cutoff is f_c = √2 / (2π τ), which makes the filter's step response settle
+// about as fast as a first-order filter of time constant τ while rolling off at −40 dB/decade, so
+// kinetic accelerations are attenuated more strongly for the same lag (the choice VQF makes for its
+// accelerometer filter). Coefficients come from the bilinear transform with prewarping:
+//   C = tan(π f_c Δt),  D = C² + √2 C + 1,
+//   b0 = b2 = C² / D,  b1 = 2 b0,  a1 = 2 (C² − 1) / D,  a2 = (C² − √2 C + 1) / D,
+// run in transposed direct form II (two state vectors). Start-up: for the first τ seconds the output
+// is the running mean of the inputs (a biquad started from a single sample would remember its noise);
+// after that the biquad takes over from the steady state of that mean.
+
+#include <Eigen/Core>
+
+#include <cmath>
+
+namespace imud::fusion {
+
+struct ButterworthCoefficients {
+  double b0 = 1.0, b1 = 0.0, b2 = 0.0, a1 = 0.0, a2 = 0.0;
+};
+
+/// Coefficients for time constant tau_s > 0 at step dt_s > 0.
+inline ButterworthCoefficients butterworth_coefficients(double tau_s, double dt_s) {
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kSqrt2 = 1.4142135623730951;
+  const double fc_hz = kSqrt2 / (2.0 * kPi * tau_s);
+  const double c = std::tan(kPi * fc_hz * dt_s);
+  const double d = c * c + kSqrt2 * c + 1.0;
+  ButterworthCoefficients k;
+  k.b0 = c * c / d;
+  k.b1 = 2.0 * k.b0;
+  k.b2 = k.b0;
+  k.a1 = 2.0 * (c * c - 1.0) / d;
+  k.a2 = (c * c - kSqrt2 * c + 1.0) / d;
+  return k;
+}
+
+template <int N>
+class ButterworthLowpass {
+ public:
+  using Vec = Eigen::Matrix<double, N, 1>;
+
+  /// Forgets everything: the next input starts the running-mean phase.
+  void reset() {
+    samples_ = 0;
+    elapsed_s_ = 0.0;
+    output_.setZero();
+  }
+
+  /// One input x over a step of dt_s with coefficients k (for this dt); tau_s ends the mean phase.
+  const Vec& update(const Vec& x, double dt_s, double tau_s, const ButterworthCoefficients& k) {
+    if (elapsed_s_ < tau_s) {
+      ++samples_;
+      elapsed_s_ += dt_s;
+      output_ += (x - output_) / static_cast<double>(samples_);
+      if (elapsed_s_ >= tau_s) {
+        // Steady state of the biquad for a constant input equal to the mean (its DC gain is 1).
+        s2_ = (k.b2 - k.a2) * output_;
+        s1_ = (k.b1 + k.b2 - k.a1 - k.a2) * output_;
+      }
+      return output_;
+    }
+    output_ = k.b0 * x + s1_;
+    s1_ = k.b1 * x - k.a1 * output_ + s2_;
+    s2_ = k.b2 * x - k.a2 * output_;
+    return output_;
+  }
+
+  const Vec& output() const { return output_; }
+  bool has_output() const { return samples_ > 0; }
+  /// The running-mean phase is over (the biquad runs).
+  bool settled(double tau_s) const { return elapsed_s_ >= tau_s; }
+
+ private:
+  Vec output_ = Vec::Zero();
+  Vec s1_ = Vec::Zero();
+  Vec s2_ = Vec::Zero();
+  unsigned long samples_ = 0;
+  double elapsed_s_ = 0.0;
+};
+
+}  // namespace imud::fusion

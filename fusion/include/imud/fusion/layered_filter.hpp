@@ -1,0 +1,115 @@
+#pragma once
+// "layered": the flagship filter. Orientation as three layers, each corrected by one sensor only:
+//
+//   q_world_body = q_heading ⊗ q_tilt ⊗ q_inertial_body
+//
+// - q_inertial_body: exact strapdown of the bias-corrected gyro (integrators.hpp) into an almost
+//   inertial frame I. Nothing else touches it, so I drifts only as slowly as the gyro bias residual.
+// - q_tilt (I → the 6D world): the accelerometer is rotated into I, where gravity is (nearly)
+//   fixed, and low-passed there with a second-order Butterworth (butterworth_lowpass.hpp, τ =
+//   accel_tau_s). Kinetic accelerations, which integrate to velocity changes and average out, are
+//   removed; gravity passes. After each sample q_tilt is turned by the shortest rotation that makes
+//   the low-passed, tilt-corrected reading vertical: the low-pass is the gain, so no further gain
+//   is needed and the correction is never a raw per-sample accelerometer step.
+// - q_heading (rotation about world z): the magnetometer, seen in the 6D world frame, gives the angle
+//   of the field from magnetic north (+y, ENU); a first-order filter (τ = mag_tau_s) pulls the
+//   heading angle toward it. Being a rotation about the vertical applied last, it cannot tilt roll or
+//   pitch. Disturbances (norm, dip) switch it off (mag_disturbance.hpp), and the gyro rides them out.
+// - Gyro bias: a Kalman filter (bias_kalman.hpp) fed at rest by the low-passed gyro and in motion by
+//   the tilt correction itself: a residual bias turns I at R b, and that is exactly the rate the tilt
+//   layer has to correct.
+// This is the structure of VQF (Laidig and Seel, Information Fusion 91, 2023), written from the paper.
+
+#include "imud/fusion/bias_kalman.hpp"
+#include "imud/fusion/butterworth_lowpass.hpp"
+#include "imud/fusion/filter.hpp"
+#include "imud/fusion/integrators.hpp"
+#include "imud/fusion/mag_disturbance.hpp"
+
+namespace imud::fusion {
+
+struct LayeredParams {
+  /// Time constant of the accelerometer low-pass in the inertial frame [s]; default 3; range > 0.
+  double accel_tau_s = 3.0;
+  /// Time constant of the heading correction [s]; default 9; range > 0.
+  double mag_tau_s = 9.0;
+  /// Low-pass of the gyro whose value is the bias measurement at rest [s]; default 0.5.
+  double rest_gyro_tau_s = 0.5;
+  /// Bias from the tilt correction in motion; default on.
+  bool motion_bias = true;
+  /// Bias from the gyro at rest (beside the tracker's rest estimate); default on.
+  bool rest_bias = true;
+  /// Magnetic disturbance rejection; default on (off: every reading corrects the heading).
+  bool mag_rejection = true;
+  BiasKalmanParams bias;
+  MagDisturbanceParams mag;
+  /// How a gyro sample is read. true (default): as the mean rate over the interval that ends at
+  /// it, which is what a MEMS gyro with an internal decimation filter outputs; the step is then the
+  /// angle increment ω_k Δt with the two-interval coning correction (Δt²/12) ω_{k−1} × ω_k (Savage,
+  /// Strapdown Analytics, ch. 7), integrated exactly by the exponential map. On BROAD this halves
+  /// the fast-rotation inclination error against reading samples as instantaneous rates (trial 07:
+  /// 1.64° → 1.0°). false: samples are instantaneous rates, integrated by `integrator`.
+  bool rates_are_interval_means = true;
+  /// Strapdown method of the inertial layer when rates_are_interval_means is false.
+  IntegratorKind integrator = IntegratorKind::coning;
+};
+
+/// The layers and what the filter has learned; the low-pass histories stay inside.
+struct LayeredState {
+  Quat q_inertial_body = Quat::Identity();
+  Quat q_tilt = Quat::Identity();     // q_world6_inertial
+  Quat q_heading = Quat::Identity();  // rotation about world z, q_world_world6
+  Vec3 bias_rad_s = Vec3::Zero();     // residual gyro bias removed by this filter, body frame
+  bool mag_disturbed = true;
+};
+
+class LayeredFilter final : public OrientationFilter {
+ public:
+  explicit LayeredFilter(const LayeredParams& params = {});
+
+  std::string_view name() const override { return "layered"; }
+  void initialize(const Quat& q_world_body) override;
+  void update(const FilterStep& step) override;
+  const Quat& q_world_body() const override { return q_world_body_; }
+  void restart_after_gap() override;
+  Vec3 filter_bias_rad_s() const override { return bias_.bias_rad_s(); }
+  std::uint32_t status() const override { return status_; }
+
+  const LayeredParams& params() const { return params_; }
+  LayeredState state() const;
+  const BiasKalman& bias_estimator() const { return bias_; }
+  const MagDisturbanceDetector& mag_detector() const { return mag_detector_; }
+
+ private:
+  void update_coefficients(double dt_s);
+  void propagate(const Vec3& omega_body_rad_s, double dt_s);
+  /// Tilt layer and motion bias from one accelerometer reading; R6 is updated to the new q6.
+  void correct_tilt(const Vec3& accel_m_s2, double dt_s, bool at_rest, Mat3& r_world6_body);
+  void correct_heading(const Vec3& mag_uT, const Mat3& r_world6_body, double dt_s);
+
+  LayeredParams params_;
+  // Derived once per distinct dt.
+  double cached_dt_s_ = -1.0;
+  ButterworthCoefficients accel_coeffs_;
+  double rest_gyro_alpha_ = 1.0;
+  double mag_gain_ = 0.0;
+
+  Quat q_inertial_body_ = Quat::Identity();
+  Quat q_tilt_ = Quat::Identity();
+  Quat q_heading_ = Quat::Identity();
+  Quat q_world_body_ = Quat::Identity();
+  ButterworthLowpass<3> accel_lp_;       // accelerometer in the inertial frame
+  ButterworthLowpass<9> rotation_lp_;    // R(q6) for the motion bias measurement model
+  ButterworthLowpass<2> bias_world_lp_;  // horizontal part of R(q6) b̂
+  Vec3 gyro_lp_rad_s_ = Vec3::Zero();
+  bool has_gyro_lp_ = false;
+  double mag_init_gain_ = 1.0;  // 1/N over the first samples: fast initial heading
+  BiasKalman bias_;
+  MagDisturbanceDetector mag_detector_;
+  Integrator integrator_;
+  Vec3 previous_omega_rad_s_ = Vec3::Zero();  // interval-mean mode: the last interval's rate
+  bool has_previous_omega_ = false;
+  std::uint32_t status_ = 0;
+};
+
+}  // namespace imud::fusion
