@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -66,6 +67,63 @@ TEST(NumberText, NineDecimalsRoundToTheNearestBillionth) {
   EXPECT_EQ(nine(1.0), "1.000000000");
   EXPECT_EQ(nine(-0.25), "-0.250000000");
   EXPECT_EQ(nine(12.5), "12.5");  // outside a quaternion's range: exact shortest form
+}
+
+// The fast paths (eight digits at a time, Clinger's division) against the standard library's
+// from_chars, on decimals of every length from 1 to 17 digits around the point.
+TEST(NumberText, FastDecimalParsingMatchesFromChars) {
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 20000; ++k) {
+    const int whole_digits = static_cast<int>(rng() % 5);
+    const int fraction_digits = static_cast<int>(rng() % 17);
+    std::string text = rng() % 2 ? "-" : "";
+    for (int n = 0; n < whole_digits; ++n) text.push_back(static_cast<char>('0' + rng() % 10));
+    if (whole_digits == 0) text.push_back('0');
+    if (fraction_digits > 0) {
+      text.push_back('.');
+      for (int n = 0; n < fraction_digits; ++n) text.push_back(static_cast<char>('0' + rng() % 10));
+    }
+    double expected = 0.0;
+    std::from_chars(text.data(), text.data() + text.size(), expected);
+    EXPECT_EQ(parse_double(text), expected) << text;
+  }
+  // A non-digit inside an eight-byte group must stop the group, not be read as a digit.
+  EXPECT_FALSE(parse_double("0.1234:678"));
+  EXPECT_FALSE(parse_double("0.12345/78"));
+  EXPECT_EQ(parse_double("12345678.5"), 12345678.5);
+}
+
+TEST(NumberText, FastIntegerParsingMatchesFromChars) {
+  std::mt19937_64 rng(8);
+  for (int k = 0; k < 20000; ++k) {
+    std::string text;
+    const int digits = 1 + static_cast<int>(rng() % 19);
+    for (int n = 0; n < digits; ++n) text.push_back(static_cast<char>('0' + rng() % 10));
+    std::int64_t expected = 0;
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), expected);
+    if (ec == std::errc{})
+      EXPECT_EQ(parse_int64(text), expected) << text;
+    else
+      EXPECT_FALSE(parse_int64(text)) << text;  // 19 digits above 2⁶³ − 1
+  }
+  EXPECT_EQ(parse_int64("-12345678901"), -12345678901);
+  EXPECT_EQ(parse_int64("9223372036854775807"), std::numeric_limits<std::int64_t>::max());
+  EXPECT_FALSE(parse_int64("9223372036854775808"));
+  EXPECT_FALSE(parse_int64("12345678x"));
+}
+
+// Every printed value is within half a billionth of the double (plus the double's own rounding).
+TEST(NumberText, NineDecimalsAreWithinHalfABillionth) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 20000; ++k) {
+    const double v = k % 2 ? u(rng) : u(rng) * 1e-6;
+    std::string s;
+    append_nine_decimals(s, v);
+    ASSERT_EQ(s.size(), (s[0] == '-' ? 12u : 11u)) << s;
+    const double back = *parse_double(s);
+    EXPECT_LE(std::abs(back - v), 0.5e-9 + 1e-15) << s << " for " << v;
+  }
 }
 
 TEST(NumberText, SplitCountsEmptyFields) {
