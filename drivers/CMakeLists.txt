@@ -25,8 +25,22 @@ add_library(imud_drivers
   src/tty_port.cpp
   src/pseudo_terminal.cpp
   src/serial_source.cpp
+  # HID: descriptor parser, pure decoders, hidapi transport, recorded streams, the device loop.
+  src/hid/report_descriptor.cpp
+  src/hid/descriptor_text.cpp
+  src/hid/hid_sensor.cpp
+  src/hid/crc32.cpp
+  src/hid/sony_calibration.cpp
+  src/hid/sony_motion.cpp
+  src/hid/sony_decoders.cpp
+  src/hid/hid_sensor_decoder.cpp
+  src/hid/report_decoder.cpp
+  src/hid/hid_target.cpp
+  src/hid/hidapi_device.cpp
+  src/hid/hid_recording.cpp
+  src/hid/hid_source.cpp
 )
 add_library(imud::drivers ALIAS imud_drivers)
 target_include_directories(imud_drivers PUBLIC include)
-target_link_libraries(imud_drivers PUBLIC imud::fusion imud::sim imud::formats PRIVATE spdlog::spdlog PkgConfig::libserialport)
+target_link_libraries(imud_drivers PUBLIC imud::fusion imud::sim imud::formats PRIVATE spdlog::spdlog PkgConfig::libserialport PkgConfig::hidapi)
 imud_target_defaults(imud_drivers)

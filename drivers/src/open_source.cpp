@@ -1,5 +1,6 @@
 #include "imud/drivers/open_source.hpp"
 
+#include "imud/drivers/hid/hid_source.hpp"
 #include "imud/drivers/replay_source.hpp"
 #include "imud/drivers/serial_source.hpp"
 #include "imud/drivers/sim_source.hpp"
@@ -8,15 +9,14 @@
 
 namespace imud::drivers {
 
-std::vector<std::string> supported_schemes() { return {"sim", "replay", "serial"}; }
+std::vector<std::string> supported_schemes() { return {"sim", "replay", "serial", "hid"}; }
 
 std::unique_ptr<Source> open_source(const DeviceUri& uri) {
   if (uri.scheme == "replay")
     return std::make_unique<ReplaySource>(uri.text, uri.path, parse_replay_options(uri));
   if (uri.scheme == "sim") return make_sim_source(uri);
   if (uri.scheme == "serial") return make_serial_source(uri);
-  if (uri.scheme == "hid")
-    throw std::invalid_argument("device '" + uri.text + "': " + uri.scheme + " devices are not supported yet");
+  if (uri.scheme == "hid") return hid::make_hid_source(uri);
   std::string known;
   for (const auto& s : supported_schemes()) known += (known.empty() ? "" : ", ") + s + ":";
   throw std::invalid_argument("device '" + uri.text + "': unknown scheme '" + uri.scheme + "' (known: " + known + ")");

@@ -1,5 +1,6 @@
 #include "imud/drivers/open_source.hpp"
 
+#include "imud/drivers/hid/hid_source.hpp"
 #include "imud/drivers/serial_source.hpp"
 
 #include "imud/formats/format_error.hpp"
@@ -26,8 +27,18 @@ TEST(OpenSource, UnknownSchemeListsTheKnownOnes) {
   EXPECT_NE(e.find("replay:"), std::string::npos) << e;
 }
 
-TEST(OpenSource, HidIsNotSupportedYet) {
-  EXPECT_NE(error_of("hid:046d:c52b").find("not supported yet"), std::string::npos);
+TEST(OpenSource, AHidDeviceOpensAndWaitsForTheDevice) {
+  // As with serial: the source exists before the device does and keeps looking (hid_source.hpp).
+  const auto source = open_source(parse_device_uri("hid:046d:c52b"));
+  ASSERT_NE(source, nullptr);
+  auto* hid = dynamic_cast<hid::HidSource*>(source.get());
+  ASSERT_NE(hid, nullptr);
+  EXPECT_FALSE(hid->connected());
+}
+
+TEST(OpenSource, BadHidUriNamesTheForms) {
+  EXPECT_NE(error_of("hid:zz:c52b").find("hid:VID:PID"), std::string::npos);
+  EXPECT_NE(error_of("hid:auto?decoder=xbox").find("decoder=xbox"), std::string::npos);
 }
 
 TEST(OpenSource, AMissingSerialPortOpensAndWaitsForTheDevice) {
