@@ -2,6 +2,7 @@
 // tracker (remap, input rules, rest detection, bias, filter, estimate).
 #include "imud/fusion/complementary_filter.hpp"
 #include "imud/fusion/gyro_filter.hpp"
+#include "imud/fusion/layered_filter.hpp"
 #include "imud/fusion/tracker.hpp"
 
 #include <benchmark/benchmark.h>
@@ -59,6 +60,14 @@ void BM_ComplementaryFilter9D(benchmark::State& state) {
   ComplementaryFilter filter;
   run_filter(state, filter, true);
 }
+void BM_LayeredFilter6D(benchmark::State& state) {
+  LayeredFilter filter;
+  run_filter(state, filter, false);
+}
+void BM_LayeredFilter9D(benchmark::State& state) {
+  LayeredFilter filter;
+  run_filter(state, filter, true);
+}
 
 void BM_Tracker(benchmark::State& state, const char* filter_name) {
   auto samples = make_samples();
@@ -81,5 +90,8 @@ void BM_Tracker(benchmark::State& state, const char* filter_name) {
 BENCHMARK(BM_GyroFilter);
 BENCHMARK(BM_ComplementaryFilter6D);
 BENCHMARK(BM_ComplementaryFilter9D);
+BENCHMARK(BM_LayeredFilter6D);
+BENCHMARK(BM_LayeredFilter9D);
 BENCHMARK_CAPTURE(BM_Tracker, gyro, "gyro");
 BENCHMARK_CAPTURE(BM_Tracker, complementary, "complementary");
+BENCHMARK_CAPTURE(BM_Tracker, layered, "layered");

@@ -24,6 +24,7 @@ void BiasKalman::predict(double dt_s) {
     const double r2 = params_.rest_sigma_rad_s * params_.rest_sigma_rad_s;
     w_motion_ = m2 * m2 / v_ + m2;
     w_vertical_ = w_motion_ / std::max(params_.vertical_weight, 1e-10);
+    w_heading_ = w_motion_ / std::max(params_.heading_weight, 1e-10);
     w_rest_ = r2 * r2 / v_ + r2;
   }
   Mat3& p = state_.covariance;
@@ -36,11 +37,12 @@ void BiasKalman::update_at_rest(const Vec3& gyro_lowpass_rad_s) {
   correct(gyro_lowpass_rad_s - state_.bias_rad_s, Mat3::Identity(), Vec3::Constant(w_rest_));
 }
 
-void BiasKalman::update_in_motion(const Vec3& y_world_rad_s, const Mat3& h) {
+void BiasKalman::update_in_motion(const Vec3& y_world_rad_s, const Mat3& h, bool vertical_measured) {
   if (cached_dt_s_ < 0.0) return;
   const Vec3 hb = h * state_.bias_rad_s;
-  const Vec3 error(y_world_rad_s.x() - hb.x(), y_world_rad_s.y() - hb.y(), -hb.z());
-  correct(error, h, Vec3(w_motion_, w_motion_, w_vertical_));
+  const double y_z = vertical_measured ? y_world_rad_s.z() : 0.0;
+  const Vec3 error(y_world_rad_s.x() - hb.x(), y_world_rad_s.y() - hb.y(), y_z - hb.z());
+  correct(error, h, Vec3(w_motion_, w_motion_, vertical_measured ? w_heading_ : w_vertical_));
 }
 
 void BiasKalman::correct(const Vec3& error, const Mat3& h, const Vec3& w_diag) {

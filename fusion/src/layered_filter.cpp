@@ -19,6 +19,8 @@ void LayeredFilter::initialize(const Quat& q_world_body) {
   rotation_lp_.reset();
   bias_world_lp_.reset();
   has_gyro_lp_ = false;
+  has_vertical_lp_ = false;
+  window_ = BiasWindow{};
   mag_init_gain_ = 1.0;
   bias_.reset();
   mag_detector_.reset();
@@ -41,7 +43,8 @@ void LayeredFilter::propagate(const Vec3& omega, double dt_s) {
     Vec3 rotvec_rad = omega * dt_s;
     // Coning: the previous interval's rotation about another axis does not commute with this one.
     if (has_previous_omega_) rotvec_rad += (dt_s * dt_s / 12.0) * previous_omega_rad_s_.cross(omega);
-    q_inertial_body_ = (q_inertial_body_ * exp_rotation_vector_fast(rotvec_rad)).normalized();
+    // Both factors are unit; the product is renormalized once per bias window (update()).
+    q_inertial_body_ = q_inertial_body_ * exp_rotation_vector_fast(rotvec_rad);
   }
   previous_omega_rad_s_ = omega;
   has_previous_omega_ = true;
@@ -65,13 +68,12 @@ void LayeredFilter::update_coefficients(double dt_s) {
   mag_gain_ = -std::expm1(-dt_s / params_.mag_tau_s);
 }
 
-void LayeredFilter::correct_tilt(const Vec3& accel, double dt_s, bool at_rest, Mat3& r6) {
-  const double tau = params_.accel_tau_s;
+std::optional<Eigen::Vector2d> LayeredFilter::correct_tilt(const Vec3& accel, double dt_s) {
   const Vec3 accel_inertial = q_inertial_body_ * accel;
-  const Vec3& lp = accel_lp_.update(accel_inertial, dt_s, tau, accel_coeffs_);
+  const Vec3& lp = accel_lp_.update(accel_inertial, dt_s, params_.accel_tau_s, accel_coeffs_);
   Vec3 up = q_tilt_ * lp;
   const double n2 = up.squaredNorm();
-  if (!(n2 > 0.0)) return;
+  if (!(n2 > 0.0)) return std::nullopt;
   up *= 1.0 / std::sqrt(n2);
   // Shortest rotation taking `up` to +z: axis up × ẑ = (u_y, −u_x, 0), angle acos(u_z), so
   // w = cos(θ/2) = √((1 + u_z)/2) and the vector part is sin(θ/2) / sin θ · axis = axis / (2w).
@@ -83,54 +85,102 @@ void LayeredFilter::correct_tilt(const Vec3& accel, double dt_s, bool at_rest, M
   } else {
     correction = Quat(0.0, 1.0, 0.0, 0.0);  // upside down: any horizontal axis will do
   }
-  q_tilt_ = (correction * q_tilt_).normalized();
-
-  if (!params_.motion_bias || at_rest || !(dt_s > 0.0)) {
-    r6 = (q_tilt_ * q_inertial_body_).toRotationMatrix();
-    return;
-  }
-  r6 = (q_tilt_ * q_inertial_body_).toRotationMatrix();
-  const Vec3& b = bias_.bias_rad_s();
-  const Eigen::Vector2d rb(r6.row(0).dot(b), r6.row(1).dot(b));
-  const Eigen::Vector2d& rb_lp = bias_world_lp_.update(rb, dt_s, tau, accel_coeffs_);
-  const Eigen::Matrix<double, 9, 1>& r_lp =
-      rotation_lp_.update(Eigen::Map<const Eigen::Matrix<double, 9, 1>>(r6.data()), dt_s, tau, accel_coeffs_);
-  // The tilt layer turned by (u_y, −u_x, 0) this step; the drift it cancelled is the opposite.
-  const Vec3 y(-up.y() / dt_s + rb_lp.x(), up.x() / dt_s + rb_lp.y(), 0.0);
-  bias_.update_in_motion(y, Eigen::Map<const Mat3>(r_lp.data()));
+  // correction is unit by construction (w² + (u_x² + u_y²)/(4w²) = 1 for a unit `up`).
+  q_tilt_ = correction * q_tilt_;
+  // sin θ · axis: the rotation vector for the small steps that matter to the bias.
+  return Eigen::Vector2d(up.y(), -up.x());
 }
 
-void LayeredFilter::correct_heading(const Vec3& mag, const Mat3& r6, double dt_s) {
+std::optional<double> LayeredFilter::correct_heading(const Vec3& mag, const Mat3& r6, double dt_s) {
   const Vec3 m6 = r6 * mag;
   const double n2 = m6.squaredNorm();
-  if (!(n2 > 0.0)) return;
-  const double norm = std::sqrt(n2);
+  if (!(n2 > 0.0)) return std::nullopt;
   double factor = 1.0;
   if (params_.mag_rejection) {
-    const double dip = std::asin(std::clamp(-m6.z() / norm, -1.0, 1.0));
-    factor = mag_detector_.update(norm, dip, gyro_lp_rad_s_.norm(), dt_s);
+    const double norm = std::sqrt(n2);
+    factor = mag_detector_.update(norm, -m6.z() / norm, gyro_lp_rad_s_.squaredNorm(), dt_s);
     if (mag_detector_.disturbed()) status_ |= kStatusMagDisturbed;
   }
+  if (factor == 0.0 && mag_init_gain_ == 0.0) return std::nullopt;
   // The field in the full world frame: q_heading is (cos δ/2, 0, 0, sin δ/2).
   const double c = q_heading_.w() * q_heading_.w() - q_heading_.z() * q_heading_.z();
   const double s = 2.0 * q_heading_.w() * q_heading_.z();
   const double east = c * m6.x() - s * m6.y();
   const double north = s * m6.x() + c * m6.y();
-  if (!(east * east + north * north > 1e-6 * n2)) return;  // field vertical: no heading in it
+  if (!(east * east + north * north > 1e-6 * n2)) return std::nullopt;  // field vertical
   // Azimuth of the field east of north; turning the world by it about +z brings it back to north.
-  const double error_rad = std::atan2(east, north);
+  // Near north (|east| < north / 2, the steady state) atan by its series to x⁵ (error < 1e-3 rad
+  // at the edge, far less near zero where the filter settles); atan2 otherwise.
+  double error_rad;
+  if (north > 0.0 && std::abs(east) < 0.5 * north) {
+    const double x = east / north;
+    const double x2 = x * x;
+    error_rad = x * (1.0 - x2 * (1.0 / 3.0 - x2 * 0.2));
+  } else {
+    error_rad = std::atan2(east, north);
+  }
   double k = mag_gain_ * factor;
+  const bool steady = mag_init_gain_ == 0.0 && factor == 1.0;
   if (mag_init_gain_ > 0.0) {
     // The first N readings are averaged (gain 1/N) until that is weaker than the steady gain.
     if (k < mag_init_gain_) k = mag_init_gain_;
     mag_init_gain_ = mag_init_gain_ / (mag_init_gain_ + 1.0);
     if (mag_init_gain_ * params_.mag_tau_s < dt_s) mag_init_gain_ = 0.0;
   }
-  const double half = 0.5 * k * error_rad;
-  // The step is tiny except at start-up; the exact rotation costs a sin and cos only there.
-  const Quat step = std::abs(half) < 1e-3 ? Quat(1.0 - 0.5 * half * half, 0.0, 0.0, half)
-                                          : Quat(std::cos(half), 0.0, 0.0, std::sin(half));
-  q_heading_ = (step * q_heading_).normalized();
+  const double angle_rad = k * error_rad;
+  const double half = 0.5 * angle_rad;
+  // The step is tiny except at start-up: there cos by its series (unit to O(half⁶)); the exact
+  // rotation costs a sin and cos only at start-up.
+  const double h2 = half * half;
+  const Quat step = h2 < 1e-6 ? Quat(1.0 - 0.5 * h2 * (1.0 + 0.25 * h2), 0.0, 0.0, half)
+                              : Quat(std::cos(half), 0.0, 0.0, std::sin(half));
+  q_heading_ = step * q_heading_;
+  if (!steady) return std::nullopt;
+  return angle_rad;
+}
+
+void LayeredFilter::update_bias(const Mat3& r6) {
+  const BiasWindow w = window_;
+  window_ = BiasWindow{};
+  const double t = w.duration_s;
+  if (!(t > 0.0)) return;
+  if (t != cached_window_s_) {
+    cached_window_s_ = t;
+    window_coeffs_ = butterworth_coefficients(params_.accel_tau_s, t);
+    window_heading_alpha_ = -std::expm1(-t / params_.mag_tau_s);
+  }
+  bias_.predict(t);
+  // The model filters run in every window, so their history is current when motion resumes.
+  const Vec3 rb = r6 * bias_.bias_rad_s();
+  const Eigen::Vector2d& rb_lp =
+      bias_world_lp_.update(Eigen::Vector2d(rb.x(), rb.y()), t, params_.accel_tau_s, window_coeffs_);
+  const Eigen::Matrix<double, 9, 1>& r_lp = rotation_lp_.update(
+      Eigen::Map<const Eigen::Matrix<double, 9, 1>>(r6.data()), t, params_.accel_tau_s, window_coeffs_);
+  const Vec3 vertical_row = r6.row(2).transpose();
+  if (!has_vertical_lp_) {
+    vertical_row_lp_ = vertical_row;
+    vertical_bias_lp_rad_s_ = rb.z();
+    has_vertical_lp_ = true;
+  } else {
+    vertical_row_lp_ += window_heading_alpha_ * (vertical_row - vertical_row_lp_);
+    vertical_bias_lp_rad_s_ += window_heading_alpha_ * (rb.z() - vertical_bias_lp_rad_s_);
+  }
+
+  if (w.rest) {
+    if (params_.rest_bias) bias_.update_at_rest(gyro_lp_rad_s_);
+    return;
+  }
+  if (!w.motion || !params_.motion_bias) return;
+  // A residual bias b turns the frame at R b; the layers cancelled a filtered version of it, so
+  // the measurement of LP(R) b is minus their correction rate plus LP(R b̂).
+  Mat3 h = Eigen::Map<const Mat3>(r_lp.data());
+  Vec3 y(-w.tilt_rad.x() / t + rb_lp.x(), -w.tilt_rad.y() / t + rb_lp.y(), 0.0);
+  const bool vertical_measured = params_.heading_bias && w.heading;
+  if (vertical_measured) {
+    h.row(2) = vertical_row_lp_.transpose();
+    y.z() = -w.heading_rad / t + vertical_bias_lp_rad_s_;
+  }
+  bias_.update_in_motion(y, h, vertical_measured);
 }
 
 void LayeredFilter::update(const FilterStep& step) {
@@ -144,19 +194,36 @@ void LayeredFilter::update(const FilterStep& step) {
   } else if (dt > 0.0) {
     gyro_lp_rad_s_ += rest_gyro_alpha_ * (step.omega_body_rad_s - gyro_lp_rad_s_);
   }
-  if (dt > 0.0) bias_.predict(dt);
 
-  Mat3 r6;
-  if (step.accel_m_s2) {
-    correct_tilt(*step.accel_m_s2, dt, step.at_rest, r6);
-  } else {
-    status_ |= kStatusAccelRejected;
-    r6 = (q_tilt_ * q_inertial_body_).toRotationMatrix();
+  std::optional<Eigen::Vector2d> tilt_rad;
+  if (step.accel_m_s2) tilt_rad = correct_tilt(*step.accel_m_s2, dt);
+  else status_ |= kStatusAccelRejected;
+  const Mat3 r6 = (q_tilt_ * q_inertial_body_).toRotationMatrix();
+  std::optional<double> heading_rad;
+  if (step.mag_uT) heading_rad = correct_heading(*step.mag_uT, r6, dt);
+
+  if (dt > 0.0) {
+    BiasWindow& w = window_;
+    w.duration_s += dt;
+    w.rest = w.rest && step.at_rest;
+    w.motion = w.motion && !step.at_rest && tilt_rad.has_value();
+    w.heading = w.heading && heading_rad.has_value();
+    if (tilt_rad) w.tilt_rad += *tilt_rad;
+    if (heading_rad) w.heading_rad += *heading_rad;
+    if (w.duration_s >= params_.bias_window_s) {
+      update_bias(r6);
+      // Unit products drift from unit length only by rounding; once per window is plenty.
+      q_inertial_body_.normalize();
+      q_tilt_.normalize();
+      q_heading_.normalize();
+    }
   }
-  if (step.at_rest && params_.rest_bias && dt > 0.0) bias_.update_at_rest(gyro_lp_rad_s_);
-  if (step.mag_uT) correct_heading(*step.mag_uT, r6, dt);
 
   q_world_body_ = q_heading_ * q_tilt_ * q_inertial_body_;
+  if (params_.output_lead_s) {
+    const Vec3 omega = step.omega_body_rad_s - bias_.bias_rad_s();
+    q_world_body_ = (q_world_body_ * exp_rotation_vector_fast(omega * *params_.output_lead_s)).normalized();
+  }
   if (!accel_lp_.settled(params_.accel_tau_s)) status_ |= kStatusInitializing;
 }
 

@@ -5,7 +5,8 @@
 
 namespace imud::fusion {
 
-MagDisturbanceDetector::MagDisturbanceDetector(const MagDisturbanceParams& params) : params_(params) {
+MagDisturbanceDetector::MagDisturbanceDetector(const MagDisturbanceParams& params)
+    : params_(params), min_rate2_(params.new_field_min_rate_rad_s * params.new_field_min_rate_rad_s) {
   reset();
 }
 
@@ -15,12 +16,16 @@ void MagDisturbanceDetector::reset() {
   state_.rejected_s = params_.max_rejection_s;
 }
 
-bool MagDisturbanceDetector::consistent(double norm_ref, double dip_ref) const {
-  return std::abs(state_.norm_lp_uT - norm_ref) < params_.norm_tolerance * norm_ref &&
-         std::abs(state_.dip_lp_rad - dip_ref) < params_.dip_tolerance_rad;
+bool MagDisturbanceDetector::consistent(double norm_ref, double sin_dip_ref) const {
+  if (!(std::abs(state_.norm_lp_uT - norm_ref) < params_.norm_tolerance * norm_ref)) return false;
+  // |Δ dip| < tol  ⇔  |Δ sin dip| < tol · cos dip, to first order; squared, no sqrt needed.
+  const double d = state_.sin_dip_lp - sin_dip_ref;
+  const double tol = params_.dip_tolerance_rad;
+  return d * d < tol * tol * (1.0 - sin_dip_ref * sin_dip_ref);
 }
 
-double MagDisturbanceDetector::update(double norm_uT, double dip_rad, double rate_rad_s, double dt_s) {
+double MagDisturbanceDetector::update(double norm_uT, double sin_dip, double rate2_rad2_s2,
+                                      double dt_s) {
   if (dt_s != cached_dt_s_ && dt_s > 0.0) {
     cached_dt_s_ = dt_s;
     current_alpha_ = params_.current_tau_s > 0.0 ? -std::expm1(-dt_s / params_.current_tau_s) : 1.0;
@@ -29,41 +34,44 @@ double MagDisturbanceDetector::update(double norm_uT, double dip_rad, double rat
   MagDisturbanceState& s = state_;
   if (!s.has_lp) {
     s.norm_lp_uT = norm_uT;
-    s.dip_lp_rad = dip_rad;
+    s.sin_dip_lp = sin_dip;
     s.has_lp = true;
   } else {
     s.norm_lp_uT += current_alpha_ * (norm_uT - s.norm_lp_uT);
-    s.dip_lp_rad += current_alpha_ * (dip_rad - s.dip_lp_rad);
+    s.sin_dip_lp += current_alpha_ * (sin_dip - s.sin_dip_lp);
   }
 
-  if (s.reference_norm_uT > 0.0 && consistent(s.reference_norm_uT, s.reference_dip_rad)) {
+  if (s.reference_norm_uT > 0.0 && consistent(s.reference_norm_uT, s.reference_sin_dip)) {
     s.undisturbed_s += dt_s;
     if (s.undisturbed_s >= params_.min_undisturbed_s) {
       s.disturbed = false;
       s.reference_norm_uT += reference_alpha_ * (s.norm_lp_uT - s.reference_norm_uT);
-      s.reference_dip_rad += reference_alpha_ * (s.dip_lp_rad - s.reference_dip_rad);
+      s.reference_sin_dip += reference_alpha_ * (s.sin_dip_lp - s.reference_sin_dip);
     }
   } else {
     s.undisturbed_s = 0.0;
     s.disturbed = true;
   }
 
-  if (s.candidate_norm_uT > 0.0 && consistent(s.candidate_norm_uT, s.candidate_dip_rad)) {
-    if (rate_rad_s >= params_.new_field_min_rate_rad_s) s.candidate_s += dt_s;
-    s.candidate_norm_uT += reference_alpha_ * (s.norm_lp_uT - s.candidate_norm_uT);
-    s.candidate_dip_rad += reference_alpha_ * (s.dip_lp_rad - s.candidate_dip_rad);
+  if (s.candidate_norm_uT > 0.0 && consistent(s.candidate_norm_uT, s.candidate_sin_dip)) {
     const bool first = s.reference_norm_uT == 0.0;
+    // The first reference needs no rotation when first_field_at_rest: there is nothing better to
+    // compare with, and a start-up rest is the best look at the field there is.
+    if (rate2_rad2_s2 >= min_rate2_ || (first && params_.first_field_at_rest))
+      s.candidate_s += dt_s;
+    s.candidate_norm_uT += reference_alpha_ * (s.norm_lp_uT - s.candidate_norm_uT);
+    s.candidate_sin_dip += reference_alpha_ * (s.sin_dip_lp - s.candidate_sin_dip);
     if (s.disturbed && (s.candidate_s >= params_.new_field_s ||
                         (first && s.candidate_s >= params_.new_field_first_s))) {
       s.reference_norm_uT = s.candidate_norm_uT;
-      s.reference_dip_rad = s.candidate_dip_rad;
+      s.reference_sin_dip = s.candidate_sin_dip;
       s.disturbed = false;
       s.undisturbed_s = params_.min_undisturbed_s;
     }
   } else {
     s.candidate_s = 0.0;
     s.candidate_norm_uT = s.norm_lp_uT;
-    s.candidate_dip_rad = s.dip_lp_rad;
+    s.candidate_sin_dip = s.sin_dip_lp;
   }
 
   if (!s.disturbed) {

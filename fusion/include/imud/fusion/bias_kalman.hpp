@@ -12,7 +12,9 @@
 //              low-passed version of that drift; R and R b̂ pass through the same low-pass so that
 //              model and measurement see the same dynamics. Only the two horizontal rows carry
 //              information (gravity says nothing about rotation about the vertical); the vertical row
-//              is a weak pull of the world-vertical bias toward zero.
+//              is a weak pull of the world-vertical bias toward zero, unless the heading layer
+//              measures it: in 9D, with an undisturbed field, its correction rate is the vertical
+//              drift in the same way (through its own first-order filter).
 // The measurement variance for a target steady-state uncertainty σ with one update per step is
 // W = σ⁴ / V + σ² (the fixed point of P⁻ = P + V, P⁺ = P⁻ W / (P⁻ + W) at P⁺ = σ²), so the
 // parameters are uncertainties, not raw noise figures. Disagreements and the estimate are clipped.
@@ -28,12 +30,16 @@ struct BiasKalmanParams {
   /// 0.1 °/s and 100 s.
   double forget_sigma_rad_s = 0.1 * 0.017453292519943295;
   double forget_time_s = 100.0;
-  /// Steady-state uncertainty reached under motion updates [rad/s]; default 0.1 °/s.
-  double motion_sigma_rad_s = 0.1 * 0.017453292519943295;
+  /// Steady-state uncertainty reached under motion updates [rad/s]; default 0.05 °/s (BROAD mean
+  /// total 2.13° at 0.1 °/s, 2.02° at 0.05, 2.04° at 0.03).
+  double motion_sigma_rad_s = 0.05 * 0.017453292519943295;
   /// The world-vertical row weighs this times less than the horizontal ones; default 1e-4.
   double vertical_weight = 1e-4;
-  /// Steady-state uncertainty under rest updates [rad/s]; default 0.03 °/s.
-  double rest_sigma_rad_s = 0.03 * 0.017453292519943295;
+  /// The vertical row measured by the heading correction (9D) weighs this times less than the
+  /// horizontal rows; default 0.3 (the field is noisier and more often distorted than gravity).
+  double heading_weight = 0.3;
+  /// Steady-state uncertainty under rest updates [rad/s]; default 0.01 °/s.
+  double rest_sigma_rad_s = 0.01 * 0.017453292519943295;
   /// Clip of disagreements and of the estimate, per axis [rad/s]; default 2 °/s.
   double clip_rad_s = 2.0 * 0.017453292519943295;
 };
@@ -52,9 +58,10 @@ class BiasKalman {
   void predict(double dt_s);
   /// Rest update with the low-passed gyro [rad/s, body].
   void update_at_rest(const Vec3& gyro_lowpass_rad_s);
-  /// Motion update: y (world, rad/s) and H = LP(R_world_body); only y's x, y are used, its z is
-  /// replaced by the vertical prior.
-  void update_in_motion(const Vec3& y_world_rad_s, const Mat3& h_world_body);
+  /// Motion update: y (world, rad/s) and H = LP(R_world_body). y's x, y come from the tilt
+  /// correction; its z from the heading correction when vertical_measured, else the vertical row
+  /// is the weak prior (world-vertical bias zero) and y's z is ignored.
+  void update_in_motion(const Vec3& y_world_rad_s, const Mat3& h_world_body, bool vertical_measured);
 
   const Vec3& bias_rad_s() const { return state_.bias_rad_s; }
   const BiasKalmanState& state() const { return state_; }
@@ -69,6 +76,7 @@ class BiasKalman {
   double v_ = 0.0;
   double w_motion_ = 0.0;
   double w_vertical_ = 0.0;
+  double w_heading_ = 0.0;
   double w_rest_ = 0.0;
   BiasKalmanState state_;
 };

@@ -26,17 +26,27 @@
 #include "imud/fusion/integrators.hpp"
 #include "imud/fusion/mag_disturbance.hpp"
 
+#include <optional>
+
 namespace imud::fusion {
 
 struct LayeredParams {
   /// Time constant of the accelerometer low-pass in the inertial frame [s]; default 3; range > 0.
   double accel_tau_s = 3.0;
-  /// Time constant of the heading correction [s]; default 9; range > 0.
-  double mag_tau_s = 9.0;
+  /// Time constant of the heading correction [s]; default 15 (BROAD mean total 2.06° at 12 s,
+  /// 2.02° at 15, 2.00° at 20 with trial 25 at VQF's +10 % there, 2.02° at 25); range > 0.
+  double mag_tau_s = 15.0;
   /// Low-pass of the gyro whose value is the bias measurement at rest [s]; default 0.5.
   double rest_gyro_tau_s = 0.5;
   /// Bias from the tilt correction in motion; default on.
   bool motion_bias = true;
+  /// In 9D, the heading correction also measures the world-vertical bias; default on.
+  bool heading_bias = true;
+  /// Length of a bias window [s]: the layers' corrections are summed over it and the Kalman filter
+  /// steps once per window. The bias changes over minutes and its measurements pass the
+  /// accelerometer low-pass (τ = accel_tau_s), so 40 updates per second lose nothing and keep the
+  /// 3×3 Kalman step off the per-sample path. Default 0.025; range ≥ 0 (0: every sample).
+  double bias_window_s = 0.025;
   /// Bias from the gyro at rest (beside the tracker's rest estimate); default on.
   bool rest_bias = true;
   /// Magnetic disturbance rejection; default on (off: every reading corrects the heading).
@@ -50,6 +60,13 @@ struct LayeredParams {
   /// the fast-rotation inclination error against reading samples as instantaneous rates (trial 07:
   /// 1.64° → 1.0°). false: samples are instantaneous rates, integrated by `integrator`.
   bool rates_are_interval_means = true;
+  /// Latency compensation [s]: the published orientation is predicted this far ahead with the
+  /// current rate, q ⊗ exp(ω τ), for a gyro whose readings lag the motion (group delay of its
+  /// internal filter, transport). The filter's own state is not predicted. Off by default: it is
+  /// a property of the sensor and its clock, to be measured per device. BROAD's IMU behaves as if
+  /// its readings lagged the optical reference by about half a sample beyond the interval-mean
+  /// reading (1.75 ms at 285.7 Hz lowers the mean inclination RMSE from 0.64° to 0.46°).
+  std::optional<double> output_lead_s;
   /// Strapdown method of the inertial layer when rates_are_interval_means is false.
   IntegratorKind integrator = IntegratorKind::coning;
 };
@@ -81,26 +98,50 @@ class LayeredFilter final : public OrientationFilter {
   const MagDisturbanceDetector& mag_detector() const { return mag_detector_; }
 
  private:
+  /// What the layers corrected since the last bias update.
+  struct BiasWindow {
+    double duration_s = 0.0;
+    Eigen::Vector2d tilt_rad = Eigen::Vector2d::Zero();  // world x, y rotation of the tilt layer
+    double heading_rad = 0.0;                            // world z rotation of the heading layer
+    bool motion = true;   // every step had an accelerometer reading and no rest
+    bool heading = true;  // every step had a steady heading correction
+    bool rest = true;     // every step was at rest
+  };
+
   void update_coefficients(double dt_s);
   void propagate(const Vec3& omega_body_rad_s, double dt_s);
-  /// Tilt layer and motion bias from one accelerometer reading; R6 is updated to the new q6.
-  void correct_tilt(const Vec3& accel_m_s2, double dt_s, bool at_rest, Mat3& r_world6_body);
-  void correct_heading(const Vec3& mag_uT, const Mat3& r_world6_body, double dt_s);
+  /// Tilt layer from one accelerometer reading; returns the world rotation (x, y) it applied, or
+  /// nullopt when the reading gave none.
+  std::optional<Eigen::Vector2d> correct_tilt(const Vec3& accel_m_s2, double dt_s);
+  /// Heading layer; returns the rotation about world z it applied, nullopt when it made no steady
+  /// correction (field disturbed or vertical, start-up averaging).
+  std::optional<double> correct_heading(const Vec3& mag_uT, const Mat3& r_world6_body, double dt_s);
+  /// Closes the bias window: one Kalman step from what the layers corrected over it.
+  void update_bias(const Mat3& r_world6_body);
 
   LayeredParams params_;
-  // Derived once per distinct dt.
+  // Derived once per distinct dt (per sample) and per distinct window length (bias).
   double cached_dt_s_ = -1.0;
   ButterworthCoefficients accel_coeffs_;
   double rest_gyro_alpha_ = 1.0;
   double mag_gain_ = 0.0;
+  double cached_window_s_ = -1.0;
+  ButterworthCoefficients window_coeffs_;
+  double window_heading_alpha_ = 0.0;
 
   Quat q_inertial_body_ = Quat::Identity();
   Quat q_tilt_ = Quat::Identity();
   Quat q_heading_ = Quat::Identity();
   Quat q_world_body_ = Quat::Identity();
-  ButterworthLowpass<3> accel_lp_;       // accelerometer in the inertial frame
-  ButterworthLowpass<9> rotation_lp_;    // R(q6) for the motion bias measurement model
-  ButterworthLowpass<2> bias_world_lp_;  // horizontal part of R(q6) b̂
+  ButterworthLowpass<3> accel_lp_;       // accelerometer in the inertial frame, per sample
+  // Per bias window: the motion measurement model passes R(q6) and R b̂ through the filters their
+  // measurements went through (the accelerometer low-pass for x, y; the heading filter for z).
+  ButterworthLowpass<9> rotation_lp_;
+  ButterworthLowpass<2> bias_world_lp_;
+  Vec3 vertical_row_lp_ = Vec3::Zero();
+  double vertical_bias_lp_rad_s_ = 0.0;
+  bool has_vertical_lp_ = false;
+  BiasWindow window_;
   Vec3 gyro_lp_rad_s_ = Vec3::Zero();
   bool has_gyro_lp_ = false;
   double mag_init_gain_ = 1.0;  // 1/N over the first samples: fast initial heading
