@@ -10,6 +10,11 @@ add_library(imud_daemon_core
   lib/device_runner.cpp
   lib/daemon.cpp
   lib/tcp_client.cpp
+  lib/http_files.cpp
+  lib/http_session.cpp
+  lib/http_server.cpp
+  lib/web_hub.cpp
+  lib/web_session.cpp
 )
 target_include_directories(imud_daemon_core PUBLIC lib)
 # Standalone Asio (Debian libasio-dev) is header-only and has no CMake target.
@@ -19,6 +24,12 @@ target_link_libraries(imud_daemon_core
   PUBLIC imud::drivers imud::fusion imud::formats nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus)
 imud_target_defaults(imud_daemon_core)
+# The live display's web server: Boost.Beast (header-only, Debian libboost-dev) on Boost.Asio, on a
+# loop of its own. The page is served from the source tree unless [http] root/modules say otherwise.
+find_package(Boost 1.74 REQUIRED)
+target_link_libraries(imud_daemon_core PRIVATE Boost::headers)
+set_source_files_properties(lib/http_server.cpp PROPERTIES COMPILE_DEFINITIONS
+  "IMUD_WEB_ROOT=\"${PROJECT_SOURCE_DIR}/web\";IMUD_NODE_MODULES=\"${PROJECT_SOURCE_DIR}/node_modules\"")
 
 add_executable(imuctl
   imuctl/main.cpp
@@ -28,6 +39,7 @@ add_executable(imuctl
   imuctl/cmd_eval.cpp
   imuctl/cmd_watch.cpp
   imuctl/cmd_dump.cpp
+  imuctl/cmd_hid.cpp
 )
 target_link_libraries(imuctl PRIVATE imud_daemon_core imud::sim imud::formats imud::fusion CLI11::CLI11 spdlog::spdlog)
 imud_target_defaults(imuctl)

@@ -14,7 +14,7 @@ namespace {
 
 void setup_logging(const std::string& level) {
   auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-  for (const char* name : {"daemon", "client", "device"}) {
+  for (const char* name : {"daemon", "client", "device", "web"}) {
     auto logger = std::make_shared<spdlog::logger>(name, sink);
     spdlog::register_logger(logger);
   }
@@ -32,11 +32,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> listen;
   std::string record_dir;
   std::string log_level;
+  std::string http;
   app.add_option("--config", config_file, "TOML configuration file (flags override it)")->check(CLI::ExistingFile);
   app.add_option("--device", devices,
                  "device URI, repeatable: sim:NAME, sim:FILE.toml, replay:FILE.csv[?speed=N|max][&loop=1] "
                  "(replaces the config's devices; none at all: the built-in simulated IMU)");
   app.add_option("--listen", listen, "HOST:PORT to serve clients on, repeatable (default 127.0.0.1:2948; port 0: any)");
+  app.add_option("--http", http,
+                 "HOST:PORT to serve the live display on, e.g. 127.0.0.1:8948 (port 0: any; off by default)");
   app.add_option("--record", record_dir, "record every device into this directory");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -62,6 +65,12 @@ int main(int argc, char** argv) {
         if (!address) throw imud::daemon::ConfigError("--listen " + text + ": expected HOST:PORT");
         config.server.listen.push_back(*address);
       }
+    }
+    if (!http.empty()) {
+      const auto address = imud::daemon::parse_listen_address(http);
+      if (!address) throw imud::daemon::ConfigError("--http " + http + ": expected HOST:PORT");
+      if (!config.http) config.http.emplace();
+      config.http->listen = *address;
     }
     if (!record_dir.empty()) config.record_dir = record_dir;
     if (!log_level.empty()) config.log_level = log_level;

@@ -157,8 +157,19 @@ class Reader {
     return d;
   }
 
+  HttpOptions http(const toml::table& t) const {
+    check_keys(t, "http.", {"listen", "root", "modules", "queue_limit"});
+    HttpOptions h;
+    if (const auto* l = t.get("listen")) h.listen = listen(*l, "http.listen");
+    if (const auto* r = t.get("root")) h.web_root = string(*r, "http.root");
+    if (const auto* m = t.get("modules")) h.modules_root = string(*m, "http.modules");
+    if (const auto* q = t.get("queue_limit"))
+      h.queue_limit = static_cast<std::size_t>(integer(*q, "http.queue_limit", 1, 1 << 20));
+    return h;
+  }
+
   DaemonConfig root(const toml::table& t) const {
-    check_keys(t, "", {"log_level", "listen", "record", "clients", "device"});
+    check_keys(t, "", {"log_level", "listen", "record", "clients", "device", "http"});
     DaemonConfig c;
     for (const auto& [k, n] : t) {
       const std::string key(k.str());
@@ -190,6 +201,7 @@ class Reader {
         if (const auto* s = cl.get("send_buffer_bytes"))
           c.server.client_send_buffer_bytes = static_cast<int>(integer(*s, "clients.send_buffer_bytes", 0, 1 << 28));
       }
+      if (k == "http") c.http = http(table(n, key));
       if (k == "device") {
         const auto* a = n.as_array();
         if (!a) fail(n.source(), key, "expected an array of tables: write [[device]]");

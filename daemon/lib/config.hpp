@@ -3,6 +3,7 @@
 // overridden by command-line flags. A broken file fails at start with FILE:LINE:COLUMN, the key and
 // what is wrong.
 
+#include "http_options.hpp"
 #include "listen_address.hpp"
 #include "server.hpp"
 
@@ -30,6 +31,7 @@ struct DaemonConfig {
   ServerOptions server;
   std::optional<std::string> record_dir;
   std::string log_level = "info";
+  std::optional<HttpOptions> http;  // the live display; off unless asked for
 };
 
 class ConfigError : public std::runtime_error {

@@ -1,6 +1,7 @@
 #include "daemon.hpp"
 
 #include "device_runner.hpp"
+#include "http_server.hpp"
 #include "recorder.hpp"
 #include "server.hpp"
 
@@ -81,19 +82,33 @@ int run_daemon(const DaemonConfig& config) {
   for (const auto& ep : server->local_endpoints())
     daemon_log()->info("listening on {}:{}", ep.address().to_string(), ep.port());
   for (const auto& r : recorders) daemon_log()->info("recording into {}", r->directory());
+  std::unique_ptr<HttpServer> web;
+  if (config.http) {
+    try {
+      web = std::make_unique<HttpServer>(*config.http, infos);
+    } catch (const std::exception& e) {
+      daemon_log()->error("{}", e.what());
+      return 1;
+    }
+    daemon_log()->info("live display on {}", web->url());
+  }
 
   std::vector<std::unique_ptr<DeviceRunner>> runners;
   for (std::size_t i = 0; i < sources.size(); ++i) {
     DeviceRecorder* recorder = recorders.empty() ? nullptr : recorders[i].get();
     Server* srv = server.get();
+    HttpServer* www = web.get();
     RunnerSinks sinks;
-    sinks.on_device = [&io, srv, i](const DeviceInfo& info) {
+    sinks.on_device = [&io, srv, www, i](const DeviceInfo& info) {
+      if (www) www->set_device(i, info);
       asio::post(io, [srv, i, info] { srv->set_device(i, info); });
     };
     auto in_flight = std::make_shared<std::atomic<std::size_t>>(0);  // reports posted, not yet published
-    sinks.on_reports = [&io, srv, i, recorder, in_flight](std::shared_ptr<const ReportBatch> batch) {
+    sinks.on_reports = [&io, srv, www, i, recorder, in_flight](std::shared_ptr<const ReportBatch> batch) {
       if (recorder)
         for (const Report& r : *batch) recorder->write(r.sample, r.estimate);
+      // The web server has its own loop and never waits: the TCP clients' loop does not see it.
+      if (www) www->publish(i, batch);
       in_flight->fetch_add(batch->size(), std::memory_order_relaxed);
       asio::post(io, [srv, i, in_flight, batch = std::move(batch)] {
         in_flight->fetch_sub(batch->size(), std::memory_order_relaxed);
@@ -143,13 +158,16 @@ int run_daemon(const DaemonConfig& config) {
     daemon_log()->info("clients: {} accepted, {} dropped for not reading, {} disconnected", s.clients_accepted,
                        s.clients_dropped_slow, s.clients_disconnected);
     server->stop();
+    if (web) web->stop();
     io.stop();
   });
 
+  if (web) web->start();
   for (auto& r : runners) r->start();
   io.run();
   for (auto& r : runners) r->stop();
   for (auto& r : recorders) r->close();
+  if (web) web->stop();
   daemon_log()->info("stopped");
   return 0;
 }

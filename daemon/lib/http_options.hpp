@@ -1,0 +1,29 @@
+#pragma once
+// Settings of the live display's web server (`--http HOST:PORT`, `[http]` in the config file).
+// Kept apart from the server itself so the configuration does not pull in Boost.
+
+#include "listen_address.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace imud::daemon {
+
+inline constexpr std::uint16_t kDefaultHttpPort = 8948;
+
+struct HttpOptions {
+  ListenAddress listen{"127.0.0.1", kDefaultHttpPort};
+  /// The page (index.html, app code, styles). Empty: the source tree's web/ folder.
+  std::string web_root;
+  /// npm's node_modules with three.js and uPlot. Empty: the source tree's node_modules/.
+  std::string modules_root;
+  /// Messages queued per browser; when full, new messages for it are dropped and counted.
+  std::size_t queue_limit = 256;
+};
+
+/// The directories compiled in as defaults (the source tree), used where the options leave them empty.
+std::string default_web_root();
+std::string default_modules_root();
+
+}  // namespace imud::daemon

@@ -1,0 +1,153 @@
+#include "http_server.hpp"
+
+#include "http_session.hpp"
+#include "web_hub.hpp"
+
+#include <boost/asio.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <thread>
+
+namespace imud::daemon {
+
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+namespace {
+
+constexpr auto kStatsInterval = std::chrono::seconds(1);
+
+std::shared_ptr<spdlog::logger> web_log() {
+  static auto l = spdlog::get("web") ? spdlog::get("web") : spdlog::default_logger();
+  return l;
+}
+
+}  // namespace
+
+std::string default_web_root() { return IMUD_WEB_ROOT; }
+std::string default_modules_root() { return IMUD_NODE_MODULES; }
+
+struct HttpServer::Impl {
+  // Declared first so it is destroyed last: everything below holds sockets or timers on it.
+  net::io_context io{1};
+  tcp::acceptor acceptor{io};
+  net::steady_timer stats_timer{io};
+  HttpOptions options;
+  HttpRoots roots;
+  WebHub hub;
+  std::thread thread;
+  std::atomic<std::size_t> in_flight{0};
+  std::atomic<std::uint64_t> dropped{0};
+  bool stopped = false;
+
+  Impl(HttpOptions o, std::vector<DeviceInfo> devices)
+      : options(std::move(o)),
+        roots{options.web_root.empty() ? default_web_root() : options.web_root,
+              options.modules_root.empty() ? default_modules_root() : options.modules_root},
+        hub(std::move(devices), options.queue_limit) {}
+
+  void accept() {
+    acceptor.async_accept([this](boost::system::error_code ec, tcp::socket socket) {
+      if (!acceptor.is_open()) return;
+      if (!ec)
+        std::make_shared<HttpSession>(std::move(socket), hub, roots)->start();
+      else
+        web_log()->warn("accept failed: {}", ec.message());
+      accept();
+    });
+  }
+
+  void schedule_stats() {
+    stats_timer.expires_after(kStatsInterval);
+    stats_timer.async_wait([this](boost::system::error_code ec) {
+      if (ec) return;
+      hub.tick(std::chrono::steady_clock::now());
+      schedule_stats();
+    });
+  }
+};
+
+HttpServer::HttpServer(HttpOptions options, std::vector<DeviceInfo> devices)
+    : impl_(std::make_unique<Impl>(std::move(options), std::move(devices))) {
+  const ListenAddress& address = impl_->options.listen;
+  boost::system::error_code ec;
+  tcp::resolver resolver(impl_->io);
+  const auto results = resolver.resolve(address.host, std::to_string(address.port),
+                                        tcp::resolver::passive | tcp::resolver::numeric_service, ec);
+  if (ec || results.empty())
+    throw std::runtime_error("http " + address.text() + ": cannot resolve host: " + ec.message());
+  const tcp::endpoint endpoint = results.begin()->endpoint();
+  auto& a = impl_->acceptor;
+  a.open(endpoint.protocol(), ec);
+  if (!ec) a.set_option(net::socket_base::reuse_address(true), ec);
+  if (!ec) a.bind(endpoint, ec);
+  if (!ec) a.listen(net::socket_base::max_listen_connections, ec);
+  if (ec) throw std::runtime_error("http " + address.text() + ": " + ec.message());
+}
+
+HttpServer::~HttpServer() { stop(); }
+
+std::uint16_t HttpServer::port() const {
+  boost::system::error_code ec;
+  const auto ep = impl_->acceptor.local_endpoint(ec);
+  return ec ? 0 : ep.port();
+}
+
+std::string HttpServer::url() const {
+  ListenAddress shown = impl_->options.listen;
+  shown.port = port();
+  return "http://" + shown.text() + "/";
+}
+
+void HttpServer::start() {
+  impl_->accept();
+  impl_->schedule_stats();
+  impl_->thread = std::thread([impl = impl_.get()] {
+    try {
+      impl->io.run();
+    } catch (const std::exception& e) {
+      web_log()->error("web server stopped: {}", e.what());
+    }
+  });
+}
+
+void HttpServer::publish(std::size_t device, std::shared_ptr<const ReportBatch> batch) {
+  Impl* impl = impl_.get();
+  if (impl->in_flight.load(std::memory_order_relaxed) >= kMaxBatchesInFlight) {
+    if (impl->dropped.fetch_add(1, std::memory_order_relaxed) % 1000 == 0)
+      web_log()->warn("web server behind: {} batches dropped so far", impl->dropped.load());
+    return;
+  }
+  impl->in_flight.fetch_add(1, std::memory_order_relaxed);
+  net::post(impl->io, [impl, device, batch = std::move(batch)] {
+    impl->in_flight.fetch_sub(1, std::memory_order_relaxed);
+    impl->hub.publish(device, *batch);
+  });
+}
+
+void HttpServer::set_device(std::size_t device, DeviceInfo info) {
+  Impl* impl = impl_.get();
+  net::post(impl->io, [impl, device, info = std::move(info)]() mutable { impl->hub.set_device(device, std::move(info)); });
+}
+
+std::uint64_t HttpServer::batches_dropped() const { return impl_->dropped.load(); }
+
+void HttpServer::stop() {
+  if (!impl_ || impl_->stopped) return;
+  impl_->stopped = true;
+  Impl* impl = impl_.get();
+  if (impl->thread.joinable()) {
+    net::post(impl->io, [impl] {
+      boost::system::error_code ec;
+      impl->acceptor.close(ec);
+      impl->stats_timer.cancel();
+      impl->hub.close_all();
+      impl->io.stop();
+    });
+    impl->thread.join();
+  }
+}
+
+}  // namespace imud::daemon

@@ -1,0 +1,197 @@
+#include "web_session.hpp"
+
+#include "web_hub.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace imud::daemon {
+
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+// Requests are short (kMaxRequestLength); a browser sending more is not the page.
+constexpr std::size_t kMaxIncomingMessage = 4096;
+
+std::shared_ptr<spdlog::logger> web_log() {
+  static auto l = spdlog::get("web") ? spdlog::get("web") : spdlog::default_logger();
+  return l;
+}
+
+}  // namespace
+
+WebSession::WebSession(beast::tcp_stream stream, WebHub& hub, std::string peer)
+    : ws_(std::move(stream)),
+      hub_(hub),
+      peer_(std::move(peer)),
+      next_due_ns_(hub.devices().size(), 0),
+      rate_started_(hub.devices().size(), false) {}
+
+void WebSession::start(beast::http::request<beast::http::empty_body> upgrade) {
+  // The HTTP session's timeout would cut a quiet WebSocket; the WebSocket's own pings take over.
+  beast::get_lowest_layer(ws_).expires_never();
+  ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+  ws_.read_message_max(kMaxIncomingMessage);
+  ws_.async_accept(upgrade, [self = shared_from_this()](beast::error_code ec) {
+    if (ec) {
+      web_log()->info("{}: WebSocket handshake failed: {}", self->peer_, ec.message());
+      return;
+    }
+    self->open_ = true;
+    self->hub_.add(self);
+    web_log()->info("browser {} connected ({} now)", self->peer_, self->hub_.sessions());
+    self->send(version_object());
+    self->read();
+  });
+}
+
+void WebSession::read() {
+  ws_.async_read(read_buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    if (self->closed_) return;
+    if (ec) {
+      if (ec != websocket::error::closed) web_log()->debug("{}: {}", self->peer_, ec.message());
+      self->close();
+      return;
+    }
+    self->splitter_.feed(beast::buffers_to_string(self->read_buffer_.data()));
+    self->read_buffer_.consume(self->read_buffer_.size());
+    // A message is a whole request even without the ';' or newline a TCP client would send.
+    self->splitter_.feed("\n");
+    while (auto request = self->splitter_.next()) self->handle_request(*request);
+    self->read();
+  });
+}
+
+void WebSession::handle_request(const std::string& text) {
+  const Request r = parse_request(text);
+  switch (r.kind) {
+    case Request::Kind::error:
+      send(error_object(r.error));
+      break;
+    case Request::Kind::version:
+      send(version_object());
+      break;
+    case Request::Kind::devices:
+      send(devices_object(hub_.devices()));
+      break;
+    case Request::Kind::watch:
+      policy_ = apply_watch(policy_, r.watch);
+      std::fill(rate_started_.begin(), rate_started_.end(), false);
+      send(devices_object(hub_.devices()));
+      send(watch_object(policy_));
+      break;
+    case Request::Kind::poll: {
+      json att = json::array();
+      std::size_t active = 0;
+      const auto& devices = hub_.devices();
+      const auto& latest = hub_.latest_reports();
+      for (std::size_t i = 0; i < devices.size(); ++i) {
+        if (devices[i].activated_unix_ns) ++active;
+        if (latest[i] && latest[i]->estimate && wants_device(devices[i].path))
+          att.push_back(att_object(devices[i].path, *latest[i]->estimate, policy_.frame, latest[i]->unix_ns,
+                                   policy_.timing ? std::optional(latest[i]->t_in_ns) : std::nullopt));
+      }
+      const auto now = std::chrono::system_clock::now().time_since_epoch();
+      send(json{{"class", "POLL"},
+                {"time", iso8601_utc(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count())},
+                {"active", active},
+                {"att", std::move(att)}});
+      break;
+    }
+  }
+}
+
+bool WebSession::wants_device(const std::string& path) const { return !policy_.device || *policy_.device == path; }
+
+bool WebSession::due(std::size_t device, std::int64_t t) {
+  if (policy_.rate_hz <= 0 || device >= next_due_ns_.size()) return true;
+  const auto interval_ns = static_cast<std::int64_t>(std::llround(1e9 / policy_.rate_hz));
+  if (!rate_started_[device] || t < next_due_ns_[device] - interval_ns) {
+    rate_started_[device] = true;
+    next_due_ns_[device] = t;
+  }
+  if (t < next_due_ns_[device]) return false;
+  next_due_ns_[device] += interval_ns;
+  if (next_due_ns_[device] <= t) next_due_ns_[device] = t + interval_ns;  // fell behind: restart
+  return true;
+}
+
+void WebSession::offer(std::size_t device, const std::string& path, const Report& report) {
+  if (closed_ || !policy_.streaming() || !wants_device(path)) return;
+  if (!report.estimate && !policy_.imu) return;
+  if (!due(device, report.sample.timestamp_ns)) return;
+  const auto t_in = policy_.timing ? std::optional(report.t_in_ns) : std::nullopt;
+  if (policy_.imu) {
+    imu_line(line_, path, report.sample, report.unix_ns, t_in);
+    pending_ += line_;
+  }
+  if (report.estimate) {
+    att_line(line_, path, *report.estimate, policy_.frame, report.unix_ns, t_in);
+    pending_ += line_;
+  }
+}
+
+void WebSession::flush() {
+  if (pending_.empty()) return;
+  enqueue(std::move(pending_));
+  pending_.clear();
+}
+
+void WebSession::announce_device(const DeviceInfo& device) {
+  if (policy_.streaming() && wants_device(device.path)) send(device_object(device));
+}
+
+void WebSession::send_stats(const json& device_rates) {
+  if (!policy_.streaming()) return;
+  send(json{{"class", "IMUD_STATS"}, {"devices", device_rates}, {"dropped", dropped_}});
+}
+
+void WebSession::send(const json& object) { enqueue(to_line(object)); }
+
+void WebSession::enqueue(std::string message) {
+  if (closed_ || !open_) return;
+  if (queue_.size() >= hub_.queue_limit()) {
+    // Drop the newest rather than disconnect: the page only wants the latest state anyway.
+    if (dropped_++ % 1000 == 0)
+      web_log()->warn("browser {} is not keeping up: {} messages dropped so far", peer_, dropped_);
+    return;
+  }
+  queue_.push_back(std::move(message));
+  if (!writing_) write_front();
+}
+
+void WebSession::write_front() {
+  writing_ = true;
+  ws_.text(true);
+  ws_.async_write(boost::asio::buffer(queue_.front()), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    if (self->closed_) return;
+    if (ec) {
+      self->close();
+      return;
+    }
+    self->queue_.pop_front();
+    if (self->queue_.empty())
+      self->writing_ = false;
+    else
+      self->write_front();
+  });
+}
+
+void WebSession::close() {
+  if (closed_) return;
+  closed_ = true;
+  if (open_) web_log()->info("browser {} disconnected", peer_);
+  beast::error_code ec;
+  beast::get_lowest_layer(ws_).socket().shutdown(boost::asio::ip::tcp::socket::shutdown_both, ec);
+  beast::get_lowest_layer(ws_).socket().close(ec);
+  // The queue stays until the session is destroyed: a pending write may still refer to it.
+  hub_.remove(shared_from_this());
+}
+
+}  // namespace imud::daemon
