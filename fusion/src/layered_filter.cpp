@@ -19,6 +19,10 @@ void LayeredFilter::initialize(const Quat& q_world_body) {
   rotation_lp_.reset();
   bias_world_lp_.reset();
   has_gyro_lp_ = false;
+  heading_elapsed_s_ = 0.0;
+  heading_started_ = false;
+  last_heading_steady_ = false;
+  inv_accel_lp_norm_ = 0.0;
   has_vertical_lp_ = false;
   window_ = BiasWindow{};
   mag_init_gain_ = 1.0;
@@ -65,7 +69,6 @@ void LayeredFilter::update_coefficients(double dt_s) {
   cached_dt_s_ = dt_s;
   accel_coeffs_ = butterworth_coefficients(params_.accel_tau_s, dt_s);
   rest_gyro_alpha_ = -std::expm1(-dt_s / params_.rest_gyro_tau_s);
-  mag_gain_ = -std::expm1(-dt_s / params_.mag_tau_s);
 }
 
 std::optional<Eigen::Vector2d> LayeredFilter::correct_tilt(const Vec3& accel, double dt_s) {
@@ -74,12 +77,25 @@ std::optional<Eigen::Vector2d> LayeredFilter::correct_tilt(const Vec3& accel, do
   Vec3 up = q_tilt_ * lp;
   const double n2 = up.squaredNorm();
   if (!(n2 > 0.0)) return std::nullopt;
-  up *= 1.0 / std::sqrt(n2);
+  // 1/‖lp‖ by one Newton step r ← r (3 − n² r²)/2 from the previous sample's value: the low-passed
+  // norm barely moves between samples, and the step's relative error is 1.5 ε² for a start ε off.
+  // Exact (a sqrt and a division) when the start is not close.
+  double r = inv_accel_lp_norm_;
+  const double e = n2 * r * r - 1.0;
+  if (std::abs(e) < 1e-3) r *= 1.0 - 0.5 * e;
+  else r = 1.0 / std::sqrt(n2);
+  inv_accel_lp_norm_ = r;
+  up *= r;
   // Shortest rotation taking `up` to +z: axis up × ẑ = (u_y, −u_x, 0), angle acos(u_z), so
   // w = cos(θ/2) = √((1 + u_z)/2) and the vector part is sin(θ/2) / sin θ · axis = axis / (2w).
-  const double w = std::sqrt(0.5 * (1.0 + up.z()));
+  // With s² = u_x² + u_y² = sin²θ, w = √(1 − s²/4 − …); in the steady state s² is tiny and the
+  // series w ≈ 1 − s²/8, 1/(2w) ≈ (1 + s²/8)/2 (unit to O(s⁴ ≈ 1e-16)) saves a sqrt and a division.
+  const double s2 = up.x() * up.x() + up.y() * up.y();
   Quat correction;
-  if (w > 1e-6) {
+  if (s2 < 1e-8 && up.z() > 0.0) {
+    const double h = 0.5 * (1.0 + 0.125 * s2);
+    correction = Quat(1.0 - 0.125 * s2, up.y() * h, -up.x() * h, 0.0);
+  } else if (const double w = std::sqrt(0.5 * (1.0 + up.z())); w > 1e-6) {
     const double h = 0.5 / w;
     correction = Quat(w, up.y() * h, -up.x() * h, 0.0);
   } else {
@@ -91,29 +107,34 @@ std::optional<Eigen::Vector2d> LayeredFilter::correct_tilt(const Vec3& accel, do
   return Eigen::Vector2d(up.y(), -up.x());
 }
 
-std::optional<double> LayeredFilter::correct_heading(const Vec3& mag, const Mat3& r6, double dt_s) {
-  const Vec3 m6 = r6 * mag;
+std::optional<double> LayeredFilter::correct_heading(const Vec3& mag, const Quat& q6, double dt_s) {
+  const Vec3 m6 = q6 * mag;
   const double n2 = m6.squaredNorm();
   if (!(n2 > 0.0)) return std::nullopt;
-  double factor = 1.0;
-  if (params_.mag_rejection) {
-    const double norm = std::sqrt(n2);
-    factor = mag_detector_.update(norm, -m6.z() / norm, gyro_lp_rad_s_.squaredNorm(), dt_s);
-    if (mag_detector_.disturbed()) status_ |= kStatusMagDisturbed;
-  }
-  if (factor == 0.0 && mag_init_gain_ == 0.0) return std::nullopt;
   // The field in the full world frame: q_heading is (cos δ/2, 0, 0, sin δ/2).
   const double c = q_heading_.w() * q_heading_.w() - q_heading_.z() * q_heading_.z();
   const double s = 2.0 * q_heading_.w() * q_heading_.z();
   const double east = c * m6.x() - s * m6.y();
   const double north = s * m6.x() + c * m6.y();
+  // Near north (|east| < north / 2, the steady state) one division serves both the dip's sine and
+  // the azimuth's tangent: inv = 1 / (‖m‖ · north).
+  const bool near_north = north > 0.0 && std::abs(east) < 0.5 * north;
+  const double norm = std::sqrt(n2);
+  const double inv = 1.0 / (near_north ? norm * north : norm);
+  double factor = 1.0;
+  if (params_.mag_rejection) {
+    const double sin_dip = -m6.z() * (near_north ? north * inv : inv);
+    factor = mag_detector_.update(norm, sin_dip, gyro_lp_rad_s_.squaredNorm(), dt_s);
+    if (mag_detector_.disturbed()) status_ |= kStatusMagDisturbed;
+  }
+  if (factor == 0.0 && mag_init_gain_ == 0.0) return std::nullopt;
   if (!(east * east + north * north > 1e-6 * n2)) return std::nullopt;  // field vertical
   // Azimuth of the field east of north; turning the world by it about +z brings it back to north.
-  // Near north (|east| < north / 2, the steady state) atan by its series to x⁵ (error < 1e-3 rad
-  // at the edge, far less near zero where the filter settles); atan2 otherwise.
+  // Near north atan by its series to x⁵ (error < 1e-3 rad at the edge, far less near zero where
+  // the filter settles); atan2 otherwise.
   double error_rad;
-  if (north > 0.0 && std::abs(east) < 0.5 * north) {
-    const double x = east / north;
+  if (near_north) {
+    const double x = east * norm * inv;
     const double x2 = x * x;
     error_rad = x * (1.0 - x2 * (1.0 / 3.0 - x2 * 0.2));
   } else {
@@ -198,20 +219,39 @@ void LayeredFilter::update(const FilterStep& step) {
   std::optional<Eigen::Vector2d> tilt_rad;
   if (step.accel_m_s2) tilt_rad = correct_tilt(*step.accel_m_s2, dt);
   else status_ |= kStatusAccelRejected;
-  const Mat3 r6 = (q_tilt_ * q_inertial_body_).toRotationMatrix();
+  const Quat q6 = q_tilt_ * q_inertial_body_;
+  // The heading layer runs once per heading_period_s (its time constant is seconds; the field
+  // readings in between are not needed), with the gain of the whole period.
   std::optional<double> heading_rad;
-  if (step.mag_uT) heading_rad = correct_heading(*step.mag_uT, r6, dt);
+  bool heading_steady = false;
+  if (step.mag_uT) {
+    heading_elapsed_s_ += dt;
+    if (heading_elapsed_s_ >= params_.heading_period_s || !heading_started_) {
+      const double dt_heading = heading_elapsed_s_;
+      heading_elapsed_s_ = 0.0;
+      heading_started_ = true;
+      if (dt_heading != cached_heading_dt_s_ && dt_heading > 0.0) {
+        cached_heading_dt_s_ = dt_heading;
+        mag_gain_ = -std::expm1(-dt_heading / params_.mag_tau_s);
+      }
+      heading_rad = correct_heading(*step.mag_uT, q6, dt_heading);
+      last_heading_steady_ = heading_rad.has_value();
+    } else if (mag_detector_.disturbed()) {
+      status_ |= kStatusMagDisturbed;
+    }
+    heading_steady = last_heading_steady_;
+  }
 
   if (dt > 0.0) {
     BiasWindow& w = window_;
     w.duration_s += dt;
     w.rest = w.rest && step.at_rest;
     w.motion = w.motion && !step.at_rest && tilt_rad.has_value();
-    w.heading = w.heading && heading_rad.has_value();
+    w.heading = w.heading && heading_steady;
     if (tilt_rad) w.tilt_rad += *tilt_rad;
     if (heading_rad) w.heading_rad += *heading_rad;
     if (w.duration_s >= params_.bias_window_s) {
-      update_bias(r6);
+      update_bias(q6.toRotationMatrix());
       // Unit products drift from unit length only by rounding; once per window is plenty.
       q_inertial_body_.normalize();
       q_tilt_.normalize();
@@ -219,7 +259,7 @@ void LayeredFilter::update(const FilterStep& step) {
     }
   }
 
-  q_world_body_ = q_heading_ * q_tilt_ * q_inertial_body_;
+  q_world_body_ = q_heading_ * q6;
   if (params_.output_lead_s) {
     const Vec3 omega = step.omega_body_rad_s - bias_.bias_rad_s();
     q_world_body_ = (q_world_body_ * exp_rotation_vector_fast(omega * *params_.output_lead_s)).normalized();

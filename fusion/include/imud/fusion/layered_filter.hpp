@@ -38,6 +38,11 @@ struct LayeredParams {
   double mag_tau_s = 15.0;
   /// Low-pass of the gyro whose value is the bias measurement at rest [s]; default 0.5.
   double rest_gyro_tau_s = 0.5;
+  /// The heading layer runs once per this period [s] with the gain of the period; the readings in
+  /// between are skipped: with τ = mag_tau_s of seconds, 100 corrections per second lose nothing
+  /// (BROAD: identical to two decimals) and halve the cost of a 9D update. Default 0.01; range ≥ 0
+  /// (0: every reading).
+  double heading_period_s = 0.01;
   /// Bias from the tilt correction in motion; default on.
   bool motion_bias = true;
   /// In 9D, the heading correction also measures the world-vertical bias; default on.
@@ -115,7 +120,7 @@ class LayeredFilter final : public OrientationFilter {
   std::optional<Eigen::Vector2d> correct_tilt(const Vec3& accel_m_s2, double dt_s);
   /// Heading layer; returns the rotation about world z it applied, nullopt when it made no steady
   /// correction (field disturbed or vertical, start-up averaging).
-  std::optional<double> correct_heading(const Vec3& mag_uT, const Mat3& r_world6_body, double dt_s);
+  std::optional<double> correct_heading(const Vec3& mag_uT, const Quat& q_world6_body, double dt_s);
   /// Closes the bias window: one Kalman step from what the layers corrected over it.
   void update_bias(const Mat3& r_world6_body);
 
@@ -124,7 +129,11 @@ class LayeredFilter final : public OrientationFilter {
   double cached_dt_s_ = -1.0;
   ButterworthCoefficients accel_coeffs_;
   double rest_gyro_alpha_ = 1.0;
-  double mag_gain_ = 0.0;
+  double mag_gain_ = 0.0;            // for cached_heading_dt_s_
+  double cached_heading_dt_s_ = -1.0;
+  double heading_elapsed_s_ = 0.0;   // since the last heading correction
+  bool heading_started_ = false;
+  bool last_heading_steady_ = false;
   double cached_window_s_ = -1.0;
   ButterworthCoefficients window_coeffs_;
   double window_heading_alpha_ = 0.0;
@@ -134,6 +143,7 @@ class LayeredFilter final : public OrientationFilter {
   Quat q_heading_ = Quat::Identity();
   Quat q_world_body_ = Quat::Identity();
   ButterworthLowpass<3> accel_lp_;       // accelerometer in the inertial frame, per sample
+  double inv_accel_lp_norm_ = 0.0;       // 1/‖accel_lp_‖, refined each sample
   // Per bias window: the motion measurement model passes R(q6) and R b̂ through the filters their
   // measurements went through (the accelerometer low-pass for x, y; the heading filter for z).
   ButterworthLowpass<9> rotation_lp_;
