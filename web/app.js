@@ -147,6 +147,10 @@ function setDevices(list) {
 
 function onObject(obj) {
   switch (obj.class) {
+    case "VERSION":  // a new connection, perhaps to a restarted imud: forget what the old one said
+      page.latest.clear();
+      plots.clear();
+      break;
     case "DEVICES":
       setDevices(obj.devices ?? []);
       break;
@@ -210,7 +214,7 @@ let fpsWindowStart = nowMs();
 let fpsFrames = 0;
 
 setInterval(() => {
-  for (const [path, n] of page.msgCount) page.msgHz.set(path, n);
+  for (const d of page.devices) page.msgHz.set(d.path, page.msgCount.get(d.path) ?? 0);
   page.msgCount.clear();
   $("stream-info").textContent =
     `${page.connection}` + (page.dropped ? ` · ${page.dropped} messages dropped by imud (page too slow)` : "");

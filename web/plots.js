@@ -49,7 +49,9 @@ export class LivePlots {
 
   add(att) {
     const tS = att.imud_t_ns / 1e9;
-    if (this.t0 === null || tS < this.t0) this.t0 = tS;
+    // Time going back: a restarted imud or a looping replay. Start the window over.
+    if (this.t0 !== null && tS - this.t0 < (this.t[this.t.length - 1] ?? 0) - 1) this.clear();
+    if (this.t0 === null) this.t0 = tS;
     this.t.push(tS - this.t0);
     kCharts.forEach((c, ci) => c.keys.forEach((k, ai) => this.series[ci][ai].push(att[k] ?? null)));
     const cutoff = this.t[this.t.length - 1] - kWindowS;

@@ -1,0 +1,17 @@
+# The live display, tested in a real browser: Debian's headless Chromium driven by playwright-core
+# (node_modules, installed by scripts/deps.sh with npm ci) against the real imud on the simulator.
+find_program(IMUD_NODE node)
+if(NOT IMUD_NODE)
+  message(WARNING "node not found: the web tests are not registered (scripts/deps.sh installs Node.js)")
+  return()
+endif()
+
+add_test(NAME web_page_e2e
+  COMMAND ${IMUD_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/page_e2e.mjs
+          --imud $<TARGET_FILE:imud> --out ${CMAKE_CURRENT_BINARY_DIR}/page_e2e)
+add_test(NAME web_http_e2e
+  COMMAND ${IMUD_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/http_e2e.mjs
+          --imud $<TARGET_FILE:imud> --out ${CMAKE_CURRENT_BINARY_DIR}/http_e2e)
+# Each starts its own imud on free ports; the browser test is the heavy one, run it alone.
+set_tests_properties(web_page_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(web_http_e2e PROPERTIES TIMEOUT 120)
