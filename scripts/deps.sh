@@ -1,5 +1,6 @@
-# Sourced by scripts/run and scripts/test: installs the Debian packages imud builds with, once.
-# Everything comes from Debian's archive; the build never downloads anything.
+# Sourced by scripts/run and scripts/test: installs the Debian packages imud builds with, once, and
+# the live display's front-end libraries from the npm registry (package-lock.json pins them).
+# Everything else comes from Debian's archive; the build itself never downloads anything.
 
 IMUD_DEB_PACKAGES=(
   build-essential cmake ninja-build pkg-config
@@ -14,6 +15,8 @@ IMUD_DEB_PACKAGES=(
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev     # benchmarks
   tmux                 # end-to-end test of imuctl watch's screen
+  libboost-dev         # Boost.Beast: the live display's HTTP and WebSocket server
+  chromium             # headless browser for the live display's end-to-end test
 )
 
 imud_install_deps() {
@@ -22,12 +25,28 @@ imud_install_deps() {
   for pkg in "${IMUD_DEB_PACKAGES[@]}"; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
   done
-  ((${#missing[@]} == 0)) && return 0
-  echo "imud: installing Debian packages: ${missing[*]}"
-  local sudo=()
-  [[ $(id -u) -ne 0 ]] && sudo=(sudo)
-  "${sudo[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  # Node.js and npm install the page's libraries and run the browser test; a machine that has them
+  # from elsewhere (NodeSource) keeps its own.
+  command -v node > /dev/null && command -v npm > /dev/null || missing+=(nodejs npm)
+  if ((${#missing[@]} > 0)); then
+    echo "imud: installing Debian packages: ${missing[*]}"
+    local sudo=()
+    [[ $(id -u) -ne 0 ]] && sudo=(sudo)
+    "${sudo[@]}" apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+  imud_install_web_deps
+}
+
+# three.js, uPlot (served to the page) and playwright-core (drives Chromium in the test), at the
+# versions package-lock.json pins; again only when the lock file changed since the last install.
+imud_install_web_deps() {
+  local root
+  root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+  local stamp="$root/node_modules/.package-lock.json"
+  [[ -f "$stamp" && ! "$root/package-lock.json" -nt "$stamp" ]] && return 0
+  echo "imud: installing the live display's npm packages (npm ci)"
+  (cd "$root" && npm ci --no-audit --no-fund --loglevel=error)
 }
 
 # Number of parallel build jobs: all cores, but leave memory headroom for Eigen-heavy files.
