@@ -9,11 +9,13 @@ imud_add_test_suite(imud_fusion_tests
   metrics_test.cpp
   tracker_input_test.cpp
   filters_test.cpp
+  layered_filter_test.cpp
 )
 target_link_libraries(imud_fusion_tests PRIVATE imud::fusion)
 
 # Filter tests driven by the simulator (rigid body + simulated IMU).
 imud_add_test_suite(imud_fusion_sim_tests
   filters_sim_test.cpp
+  layered_sim_test.cpp
 )
 target_link_libraries(imud_fusion_sim_tests PRIVATE imud::fusion imud::sim)

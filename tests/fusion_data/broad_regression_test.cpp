@@ -1,6 +1,7 @@
-// The complementary filter on BROAD trials, scored with BROAD's metric (metrics.hpp), against bounds a
-// little above the scores it had when this test was written (see the table in the commit history):
-// a change that makes the filter worse on real data fails here. The metric itself is checked first
+// The filters on BROAD trials, scored with BROAD's metric (metrics.hpp), against bounds a little above
+// the scores they had when this test was written (see the table in the commit history): a change that
+// makes a filter worse on real data fails here. The layered filter (the default) is checked on all
+// nine trials, in 9D and 6D, and against VQF's published-defaults scores on the same trials. The metric itself is checked first
 // against BROAD's definition, written out again below without Eigen's quaternion algebra.
 #include "imud/formats/euroc_csv.hpp"
 #include "imud/formats/line_reader.hpp"
@@ -11,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -141,6 +143,67 @@ TEST(BroadRegression, FastTranslationTrial16WithAccelRejection) {
   EXPECT_LT(s.total_deg, 1.6);
   EXPECT_LT(s.heading_deg, 0.8);
   EXPECT_LT(s.inclination_deg, 1.4);
+}
+
+struct LayeredExpectation {
+  const char* trial;
+  // Scores at the time of writing (9D total, heading, inclination; 6D inclination), degrees.
+  double total, heading, inclination, inclination_6d;
+  // VQF with its defaults on the same trial (9D total), from issue 8.
+  double vqf_total;
+};
+
+constexpr LayeredExpectation kLayered[] = {
+    {"02_undisturbed_slow_rotation_B", 1.370, 1.312, 0.395, 0.395, 1.38},
+    {"07_undisturbed_fast_rotation_B", 1.521, 1.142, 1.004, 1.004, 1.75},
+    {"09_undisturbed_fast_rotation_with_breaks_B", 1.354, 1.036, 0.871, 0.871, 1.49},
+    {"11_undisturbed_slow_translation_B", 0.884, 0.799, 0.378, 0.378, 0.90},
+    {"16_undisturbed_fast_translation_B", 0.663, 0.423, 0.511, 0.511, 0.74},
+    {"25_disturbed_tapping_B", 1.687, 1.642, 0.385, 0.386, 1.62},
+    {"27_disturbed_phone_vibration_B", 6.802, 6.791, 0.393, 0.394, 6.73},
+    {"30_disturbed_stationary_magnet_C", 2.025, 1.609, 1.228, 1.227, 2.57},
+    {"33_disturbed_attached_magnet_2cm", 1.792, 1.702, 0.563, 0.561, 3.75},
+};
+
+std::vector<StampedOrientation> run_without_mag(const Trial& trial, const TrackerConfig& config) {
+  Tracker tracker(config);
+  formats::EurocCsvReader reader(trial.imu_path);
+  std::vector<StampedOrientation> out;
+  ImuSample sample;
+  while (reader.next(sample)) {
+    sample.mag_uT.reset();
+    if (const auto e = tracker.update(sample)) out.push_back({e->timestamp_ns, e->q_world_body});
+  }
+  return out;
+}
+
+TEST(BroadRegression, LayeredFilterOnAllNineTrials) {
+  TrackerConfig config;
+  config.filter = "layered";
+  double sum_total = 0.0, sum_inclination = 0.0, sum_inclination_6d = 0.0;
+  int trials = 0;
+  for (const LayeredExpectation& x : kLayered) {
+    const auto trial = load_trial(x.trial);
+    if (!trial) GTEST_SKIP() << "BROAD trial " << x.trial << " not found under " << kBroadDir;
+    const Scores s = score(*trial, run_tracker(*trial, config));
+    const Scores s6 = score(*trial, run_without_mag(*trial, config));
+    // 3 % (at least 0.02°) above the scores at the time of writing.
+    const auto bound = [](double v) { return std::max(v * 1.03, v + 0.02); };
+    EXPECT_LT(s.total_deg, bound(x.total)) << x.trial;
+    EXPECT_LT(s.heading_deg, bound(x.heading)) << x.trial;
+    EXPECT_LT(s.inclination_deg, bound(x.inclination)) << x.trial;
+    EXPECT_LT(s6.inclination_deg, bound(x.inclination_6d)) << x.trial;
+    // Issue 8: no trial worse than VQF's by more than 10 %.
+    EXPECT_LT(s.total_deg, 1.1 * x.vqf_total) << x.trial;
+    sum_total += s.total_deg;
+    sum_inclination += s.inclination_deg;
+    sum_inclination_6d += s6.inclination_deg;
+    ++trials;
+  }
+  // Means at the time of writing: 2.011 total, 0.637 inclination (VQF: 2.33, 0.65).
+  EXPECT_LT(sum_total / trials, 2.05);
+  EXPECT_LT(sum_inclination / trials, 0.65);
+  EXPECT_LT(sum_inclination_6d / trials, 0.65);
 }
 
 }  // namespace
