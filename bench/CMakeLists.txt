@@ -12,3 +12,8 @@ add_custom_target(daemon_load
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon_load.sh --no-build -b ${PROJECT_BINARY_DIR}
   USES_TERMINAL)
 add_dependencies(daemon_load imud imuctl imud_probe)
+
+# HID: decode cost per report, report-descriptor parse cost.
+add_executable(imud_hid_bench hid_bench.cpp)
+target_link_libraries(imud_hid_bench PRIVATE imud::drivers benchmark::benchmark_main)
+imud_target_defaults(imud_hid_bench)

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   imud::imuctl::add_eval_command(app);
   imud::imuctl::add_watch_command(app);
   imud::imuctl::add_dump_command(app);
+  imud::imuctl::add_hid_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -146,8 +146,12 @@ TEST(ReportDescriptor, LogicalRangesFollowTheSignOfTheMinimum) {
   b.usage(0x02).input(kData | kVariable);
   b.raw(1, 0x1, 0x8001, 2).raw(1, 0x2, 0x7FFF, 2);  // −32767…32767
   b.report_size(16).usage(0x03).input(kData | kVariable);
+  b.raw(1, 0x1, 0x00, 1).raw(1, 0x2, 0xFFFFFFFF, 4);  // 0…4294967295, a 32-bit counter
+  b.report_size(32).usage(0x04).input(kData | kVariable);
   const auto d = parse_report_descriptor(b.bytes);
-  ASSERT_EQ(d.fields.size(), 3U);
+  ASSERT_EQ(d.fields.size(), 4U);
+  EXPECT_EQ(d.fields[3].logical_max, 4294967295LL);
+  EXPECT_FALSE(d.fields[3].is_signed());
   EXPECT_EQ(d.fields[0].logical_min, 0);
   EXPECT_EQ(d.fields[0].logical_max, 255);
   EXPECT_EQ(d.fields[1].logical_min, -128);

@@ -1,6 +1,7 @@
 #include "imud/drivers/hid/hid_sensor.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace imud::drivers::hid::sensor {
@@ -88,6 +89,12 @@ const char* name_of(Quantity q) {
   return "?";
 }
 
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 std::string hex(std::uint32_t v) {
   constexpr char kDigits[] = "0123456789abcdef";
   std::string s;
@@ -147,7 +154,7 @@ std::optional<VectorLayout> find_vector(const ReportDescriptor& d, Quantity q, s
     if (!usable) continue;
     notes.push_back(std::string(name_of(q)) + " X/Y/Z in input report " + std::to_string(id) + ", " +
                     std::to_string(v.axes[0].bit_size) + " bits, unit " + hex(hits[0].unit) + ", exponent " +
-                    std::to_string(hits[0].exponent) + " → " + std::to_string(v.axes[0].si_per_count) +
+                    std::to_string(hits[0].exponent) + " → " + number(v.axes[0].si_per_count) +
                     (q == Quantity::angular_velocity ? " rad/s" : q == Quantity::acceleration ? " m/s²" : " µT") +
                     " per count");
     return v;
@@ -179,7 +186,7 @@ std::optional<TimestampLayout> find_timestamp(const ReportDescriptor& d, std::ui
       for (int k = 0; k < (e10 < 0 ? -e10 : e10); ++k) p *= 10;
       t.period = e10 >= 0 ? TickPeriod{p, 1} : TickPeriod{1, p};
       notes.push_back("timestamp in report " + std::to_string(id) + ", " + std::to_string(f.bit_size) + " bits, " +
-                      std::to_string(t.field.si_per_count) + " ns per count");
+                      number(t.field.si_per_count) + " ns per count");
       return t;
     }
   }
@@ -270,8 +277,12 @@ std::vector<FeatureSetting> power_on_settings(const ReportDescriptor& descriptor
       std::optional<std::int64_t> value;
       if (!f.is_variable() && f.in_collection(property)) {
         // A selector array: the value is the selector's index in the usage list, from the logical minimum.
-        for (std::uint32_t k = 0; k < f.usage_count(); ++k)
-          if (f.usage_of(k) == selector) value = f.logical_min + static_cast<std::int64_t>(k);
+        // Walk the ranges rather than every usage: a broken descriptor may declare billions.
+        std::int64_t index = 0;
+        for (const auto& r : f.usages) {
+          if (!value && selector >= r.first && selector <= r.last) value = f.logical_min + index + (selector - r.first);
+          index += static_cast<std::int64_t>(r.last) - r.first + 1;
+        }
       } else if (f.is_variable() && f.count == 1 && f.usage_of(0) == property) {
         // The property as a plain number: selectors count from the property's first one
         // (No Events, All Events; Undefined, D0 Full Power), so the wanted state is index 1.

@@ -68,10 +68,10 @@ std::int32_t sign_extend(std::uint32_t raw, std::size_t bytes) {
 
 // A minimum below zero makes the pair signed; otherwise a maximum like 0xFF in one byte means 255,
 // not −1 (as devices write it and the kernel reads it).
-std::pair<std::int32_t, std::int32_t> range_of(std::uint32_t min_raw, std::size_t min_size, std::uint32_t max_raw,
+std::pair<std::int64_t, std::int64_t> range_of(std::uint32_t min_raw, std::size_t min_size, std::uint32_t max_raw,
                                                std::size_t max_size) {
-  const std::int32_t min = sign_extend(min_raw, min_size);
-  const std::int32_t max = min < 0 ? sign_extend(max_raw, max_size) : static_cast<std::int32_t>(max_raw);
+  const std::int64_t min = sign_extend(min_raw, min_size);
+  const std::int64_t max = min < 0 ? sign_extend(max_raw, max_size) : static_cast<std::int64_t>(max_raw);
   return {min, max};
 }
 

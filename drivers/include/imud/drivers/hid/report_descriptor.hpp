@@ -47,10 +47,11 @@ struct ReportField {
   std::uint32_t bit_size = 0;      // Report Size: bits per element
   std::uint32_t count = 0;         // Report Count: elements
   std::uint32_t flags = 0;         // main-item data (kFlag*)
-  std::int32_t logical_min = 0;
-  std::int32_t logical_max = 0;
-  std::int32_t physical_min = 0;
-  std::int32_t physical_max = 0;
+  // 64-bit so that an unsigned 32-bit maximum (a timestamp's 0xFFFFFFFF) keeps its value.
+  std::int64_t logical_min = 0;
+  std::int64_t logical_max = 0;
+  std::int64_t physical_min = 0;
+  std::int64_t physical_max = 0;
   std::uint32_t unit = 0;          // Unit item data as a little-endian number
   std::int32_t unit_exponent = 0;  // already sign-extended from its 4-bit form
   std::vector<UsageRange> usages;  // in declaration order
