@@ -7,3 +7,13 @@ imud_add_test_suite(imud_hid_tests
   recordings_test.cpp
 )
 target_link_libraries(imud_hid_tests PRIVATE imud::drivers)
+
+# imuctl hid describe on a recording's descriptor and on a broken one (the error names the byte).
+add_test(NAME imuctl_hid_describe_recording
+  COMMAND imuctl hid describe ${PROJECT_SOURCE_DIR}/tests/data/hid/sensor_hub.hidrec)
+set_tests_properties(imuctl_hid_describe_recording PROPERTIES
+  PASS_REGULAR_EXPRESSION "input report 1: 12 bytes.*HID Sensor decoder: usable.*1e\\+06 ns per count")
+add_test(NAME imuctl_hid_describe_broken
+  COMMAND imuctl hid describe ${PROJECT_SOURCE_DIR}/tests/data/hid/broken_descriptor.hex)
+set_tests_properties(imuctl_hid_describe_broken PROPERTIES
+  PASS_REGULAR_EXPRESSION "report descriptor byte 6: item 0x26 needs 2 data bytes")
