@@ -160,6 +160,8 @@ function onObject(obj) {
       break;
     }
     case "ATT": {
+      // Reports sent before a device change reached imud may still arrive: only shown devices count.
+      if (page.selected && obj.device !== page.selected) break;
       page.latest.set(obj.device, { att: obj, fresh: true });
       page.msgCount.set(obj.device, (page.msgCount.get(obj.device) ?? 0) + 1);
       if (obj.device === plottedDevice()) plots.add(obj);

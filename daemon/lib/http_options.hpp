@@ -18,8 +18,9 @@ struct HttpOptions {
   std::string web_root;
   /// npm's node_modules with three.js and uPlot. Empty: the source tree's node_modules/.
   std::string modules_root;
-  /// Messages queued per browser; when full, new messages for it are dropped and counted.
-  std::size_t queue_limit = 256;
+  /// Messages queued per browser (one per device batch); when full, the oldest report message is
+  /// dropped and counted. 64 is about half a second of a 60 Hz page watching two devices.
+  std::size_t queue_limit = 64;
 };
 
 /// The directories compiled in as defaults (the source tree), used where the options leave them empty.

@@ -18,6 +18,8 @@ namespace {
 
 // Requests are short (kMaxRequestLength); a browser sending more is not the page.
 constexpr std::size_t kMaxIncomingMessage = 4096;
+// About 0.1 s of a 60 Hz page's reports for two devices: what the kernel holds is late as well.
+constexpr int kSendBufferBytes = 32 * 1024;
 
 std::shared_ptr<spdlog::logger> web_log() {
   static auto l = spdlog::get("web") ? spdlog::get("web") : spdlog::default_logger();
@@ -31,7 +33,10 @@ WebSession::WebSession(beast::tcp_stream stream, WebHub& hub, std::string peer)
       hub_(hub),
       peer_(std::move(peer)),
       next_due_ns_(hub.devices().size(), 0),
-      rate_started_(hub.devices().size(), false) {}
+      rate_started_(hub.devices().size(), false) {
+  boost::system::error_code ec;
+  beast::get_lowest_layer(ws_).socket().set_option(boost::asio::socket_base::send_buffer_size(kSendBufferBytes), ec);
+}
 
 void WebSession::start(beast::http::request<beast::http::empty_body> upgrade) {
   // The HTTP session's timeout would cut a quiet WebSocket; the WebSocket's own pings take over.
@@ -139,7 +144,7 @@ void WebSession::offer(std::size_t device, const std::string& path, const Report
 
 void WebSession::flush() {
   if (pending_.empty()) return;
-  enqueue(std::move(pending_));
+  enqueue(std::move(pending_), true);
   pending_.clear();
 }
 
@@ -152,24 +157,30 @@ void WebSession::send_stats(const json& device_rates) {
   send(json{{"class", "IMUD_STATS"}, {"devices", device_rates}, {"dropped", dropped_}});
 }
 
-void WebSession::send(const json& object) { enqueue(to_line(object)); }
+void WebSession::send(const json& object) { enqueue(to_line(object), false); }
 
-void WebSession::enqueue(std::string message) {
+void WebSession::enqueue(std::string message, bool report) {
   if (closed_ || !open_) return;
   if (queue_.size() >= hub_.queue_limit()) {
-    // Drop the newest rather than disconnect: the page only wants the latest state anyway.
+    // Drop the oldest report waiting (not the one being written) rather than disconnect: the page
+    // wants the latest state, and a message it would see late is worth less than the new one.
+    const auto begin = queue_.begin() + (writing_ ? 1 : 0);
+    const auto oldest = std::find_if(begin, queue_.end(), [](const Outgoing& o) { return o.report; });
+    const bool made_room = oldest != queue_.end();
+    if (made_room) queue_.erase(oldest);
     if (dropped_++ % 1000 == 0)
       web_log()->warn("browser {} is not keeping up: {} messages dropped so far", peer_, dropped_);
-    return;
+    // Only replies waiting: this report is the one dropped. A reply always goes in (they are few).
+    if (!made_room && report) return;
   }
-  queue_.push_back(std::move(message));
+  queue_.push_back(Outgoing{std::move(message), report});
   if (!writing_) write_front();
 }
 
 void WebSession::write_front() {
   writing_ = true;
   ws_.text(true);
-  ws_.async_write(boost::asio::buffer(queue_.front()), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+  ws_.async_write(boost::asio::buffer(queue_.front().text), [self = shared_from_this()](beast::error_code ec, std::size_t) {
     if (self->closed_) return;
     if (ec) {
       self->close();

@@ -2,8 +2,10 @@
 // One browser on the WebSocket at /ws: it sends the client protocol's requests (?WATCH={...};,
 // ?DEVICES;, ?POLL;) as text messages and receives the same JSON objects as a TCP client, one
 // message per device batch (lines separated by CR LF), decimated to the rate it asked for.
-// Outgoing messages wait in a bounded queue; when it is full, new messages are dropped and counted
-// (the page shows the count), so a slow browser only loses its own frames.
+// Outgoing messages wait in a bounded queue; when it is full, the oldest report message waiting is
+// dropped and counted (the page shows the count): a slow browser loses some of its own frames but
+// still sees the latest state, and nobody else notices. The socket's send buffer is kept small for
+// the same reason: what waits in the kernel is late too.
 
 #include "gpsd_protocol.hpp"
 #include "report.hpp"
@@ -42,7 +44,9 @@ class WebSession : public std::enable_shared_from_this<WebSession> {
   void read();
   void handle_request(const std::string& text);
   void send(const nlohmann::ordered_json& object);
-  void enqueue(std::string message);
+  /// `report`: a batch of ATT/IMU lines, which may be dropped when the browser falls behind
+  /// (replies and DEVICE announcements never are).
+  void enqueue(std::string message, bool report);
   void write_front();
   bool wants_device(const std::string& path) const;
   /// The rate limit in sample time, as the TCP clients have it: the average rate is the one asked for.
@@ -58,7 +62,11 @@ class WebSession : public std::enable_shared_from_this<WebSession> {
   std::vector<bool> rate_started_;
   std::string pending_;  // lines collected by offer() for the next message
   std::string line_;     // reused by the line formatters
-  std::deque<std::string> queue_;
+  struct Outgoing {
+    std::string text;
+    bool report;
+  };
+  std::deque<Outgoing> queue_;  // the front is being written while writing_
   std::uint64_t dropped_ = 0;
   bool open_ = false;
   bool writing_ = false;

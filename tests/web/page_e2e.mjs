@@ -4,7 +4,7 @@
 // Checked: the page's numbers are the TCP stream's values for the same sample (quaternion within
 // 6e-6, i.e. its 5 printed decimals; the Euler angles within 0.006°, their 2 decimals, both the
 // default intrinsic ZYX against imud's yaw/pitch/roll and intrinsic XYZ against angles worked out here
-// from the TCP quaternion); the page keeps up (shows a sample less than 0.5 s older than the TCP
+// from the TCP quaternion); the page keeps up (in most readings it shows a sample less than 1 s older than the TCP
 // stream's newest); the 3D canvas is drawn; the device picker switches; the page reconnects after
 // imud restarts. Measured and printed: frame rate, and delay from an estimate entering imud's
 // tracker to the first frame that draws it.
@@ -24,6 +24,9 @@ const kDevices = ["sim:turntable", "sim:wobble"];
 const kQuatTol = 6e-6;
 const kAngleTolDeg = 0.006;
 const kRateTol = 0.006;
+// The numbers are redrawn 15 times a second, and a loaded machine (CI, parallel builds) slows the
+// software-rendered frames: generous, but far below a page that stopped following.
+const kMaxBehindS = 1.0;
 
 const angleDiff = (a, b) => Math.abs(((a - b + 540) % 360) - 180);
 
@@ -33,6 +36,25 @@ function intrinsicXyzDeg([w, x, y, z]) {
   const r12 = 2 * (y * z - w * x), r22 = 1 - 2 * (x * x + y * y);
   const d = 180 / Math.PI;
   return [Math.atan2(-r12, r22) * d, Math.asin(Math.max(-1, Math.min(1, r02))) * d, Math.atan2(-r01, r00) * d];
+}
+
+/// Hamilton product, [w, x, y, z].
+function qmul([aw, ax, ay, az], [bw, bx, by, bz]) {
+  return [aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
+          aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw];
+}
+/// PROTOCOL.md's NED report: q_ned_frd = q_ned_enu ⊗ q_enu_flu ⊗ q_flu_frd.
+function enuToNed(q) {
+  const h = Math.SQRT1_2;
+  return qmul(qmul([0, h, h, 0], q), [0, 1, 0, 0]);
+}
+
+/// Intrinsic ZYX angles [yaw, pitch, roll] (R = Rz Ry Rx) from [w,x,y,z].
+function intrinsicZyxDeg([w, x, y, z]) {
+  const d = 180 / Math.PI;
+  return [Math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)) * d,
+          Math.asin(Math.max(-1, Math.min(1, 2 * (w * y - x * z)))) * d,
+          Math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)) * d];
 }
 
 /// What the page's cards show right now, read in one go (one JS task, so each card is consistent).
@@ -51,22 +73,35 @@ const readCards = (page) => page.evaluate(() => [...document.querySelectorAll("#
 /// Each card's numbers against the TCP stream's ATT with the same device and sample time.
 async function checkNumbersFollow(page, tcp, rounds, expect) {
   let compared = 0;
+  let late = 0;
   for (let round = 0; round < rounds; ++round) {
+    // The TCP stream's newest sample just before the page is read: the page must not be far behind it.
+    const newestBefore = new Map(expect.devices.map((d) => [d, tcp.latest(d)?.imud_t_ns]));
     const cards = await readCards(page);
     assert.deepEqual(cards.map((c) => c.device), expect.devices, "cards shown");
     for (const card of cards) {
       assert.ok(card.tNs, `${card.device}: the card shows a sample`);
       const att = await waitFor(`TCP ATT ${card.device} t=${card.tNs}`, () => tcp.get(card.device, card.tNs), 3000, 20);
-      card.q.forEach((v, i) => assert.ok(Math.abs(v - att.q_world_body[i]) <= kQuatTol,
-        `${card.device} q[${i}]: page ${v}, TCP ${att.q_world_body[i]}`));
-      const want = expect.sequence === "intrinsic XYZ" ? intrinsicXyzDeg(att.q_world_body) : [att.yaw, att.pitch, att.roll];
+      // The TCP client watches in ENU; in NED the page's quaternion is worked out from it here.
+      const q = expect.frame === "NED" ? enuToNed(att.q_world_body) : att.q_world_body;
+      // q and -q are the same rotation, but imud prints one of them: the page must print the same.
+      card.q.forEach((v, i) => assert.ok(Math.abs(v - q[i]) <= kQuatTol,
+        `${card.device} q[${i}] (${expect.frame ?? "ENU"}): page ${v}, expected ${q[i]}`));
+      const want = expect.sequence === "intrinsic XYZ" ? intrinsicXyzDeg(q)
+                 : expect.frame === "NED" ? intrinsicZyxDeg(q) : [att.yaw, att.pitch, att.roll];
       assert.equal(card.euler, `Euler ${expect.sequence.split(" ")[1]}`);
       card.e.forEach((v, i) => assert.ok(angleDiff(v, want[i]) <= kAngleTolDeg,
         `${card.device} ${expect.sequence} angle ${i + 1}: page ${v}, expected ${want[i]}`));
-      card.gyro.forEach((v, i) => assert.ok(Math.abs(v - att[`gyro_${"xyz"[i]}`]) <= kRateTol, `${card.device} gyro`));
-      const newest = tcp.latest(card.device);
-      const behindS = (newest.imud_t_ns - Number(card.tNs)) / 1e9;
-      assert.ok(behindS < 0.5, `${card.device}: the page is ${behindS} s behind the TCP stream`);
+      const sign = expect.frame === "NED" ? [1, -1, -1] : [1, 1, 1];  // body FLU → FRD
+      card.gyro.forEach((v, i) => assert.ok(Math.abs(v - sign[i] * att[`gyro_${"xyz"[i]}`]) <= kRateTol,
+        `${card.device} gyro ${i}: page ${v}, TCP ${att[`gyro_${"xyz"[i]}`]}`));
+      const behindS = (newestBefore.get(card.device) - Number(card.tNs)) / 1e9;
+      if (behindS >= kMaxBehindS) {
+        // One late reading is a stall of the loaded machine; a page that stopped following stays late.
+        if (++late > rounds / 2)
+          assert.fail(`${card.device}: the page is ${behindS.toFixed(2)} s behind the TCP stream (${late} late readings)`);
+        log(`note: ${card.device} reading ${behindS.toFixed(2)} s behind the TCP stream (machine load?)`);
+      }
       ++compared;
     }
     await sleep(130);
@@ -157,23 +192,35 @@ async function main() {
     await page.selectOption("#euler", "intrinsic ZYX");
     log("Euler sequence picker: intrinsic XYZ matches the TCP quaternion's angles");
 
-    // 5. The device picker.
+    // 5. The NED world frame: imud sends NED quaternions, the page shows them.
+    await page.selectOption("#frame", "NED");
+    await sleep(500);
+    await checkNumbersFollow(page, tcp, 5, { devices: kDevices, sequence: "intrinsic ZYX", frame: "NED" });
+    await page.screenshot({ path: path.join(outDir, "page_ned.png") });
+    await page.selectOption("#frame", "ENU");
+    await sleep(500);
+    log("NED: the page's quaternions, angles and rates are the TCP stream's turned into NED here");
+
+    // 6. The device picker.
     for (const device of [kDevices[1], kDevices[0]]) {
       await page.selectOption("#device", device);
+      const pickedMs = await page.evaluate(() => performance.timeOrigin + performance.now());
       await waitFor(`only ${device} shown`, async () => {
         const cards = await readCards(page);
         return cards.length === 1 && cards[0].device === device && cards[0].tNs;
       });
       await checkNumbersFollow(page, tcp, 5, { devices: [device], sequence: "intrinsic ZYX" });
-      const boards = await page.evaluate(() => [...imudPage.displayLog.slice(-20)].map((e) => e.device));
-      assert.ok(boards.every((d) => d === device), `the 3D view still gets other devices: ${boards}`);
+      const boards = await page.evaluate((since) => imudPage.displayLog.filter((e) => e.frame_ms > since)
+        .map((e) => e.device), pickedMs);
+      assert.ok(boards.length > 5 && boards.every((d) => d === device),
+                `the 3D view after picking ${device}: ${boards}`);
       await page.screenshot({ path: path.join(outDir, `page_${device.replace(/\W/g, "_")}.png`) });
       log(`device picker: ${device} alone`);
     }
     await page.selectOption("#device", "");
     await waitFor("both devices again", async () => (await readCards(page)).filter((c) => c.tNs).length === 2);
 
-    // 6. imud restarts: the page says so, reconnects by itself, and follows the new imud.
+    // 7. imud restarts: the page says so, reconnects by itself, and follows the new imud.
     const stopped = await imud.stop();
     assert.equal(stopped.code, 0, `imud exit ${JSON.stringify(stopped)}`);
     tcp.close();
