@@ -162,6 +162,7 @@ function onObject(obj) {
     case "ATT": {
       // Reports sent before a device change reached imud may still arrive: only shown devices count.
       if (page.selected && obj.device !== page.selected) break;
+      if ((obj.imud_frame ?? "ENU") !== page.frame) break;  // the same for a frame change
       page.latest.set(obj.device, { att: obj, fresh: true });
       page.msgCount.set(obj.device, (page.msgCount.get(obj.device) ?? 0) + 1);
       if (obj.device === plottedDevice()) plots.add(obj);

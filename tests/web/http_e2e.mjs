@@ -40,6 +40,7 @@ const statusOf = (response) => Number(/^HTTP\/1\.1 (\d{3})/.exec(response)?.[1])
 class RawWebSocket {
   constructor(port) {
     this.messages = [];
+    this.arrivedNs = [];
     this.buffer = Buffer.alloc(0);
     this.upgraded = false;
     this.key = crypto.randomBytes(16).toString("base64");
@@ -68,7 +69,10 @@ class RawWebSocket {
       else if (len === 127) { if (this.buffer.length < 10) return; len = Number(this.buffer.readBigUInt64BE(2)); at = 10; }
       if (this.buffer.length < at + len) return;
       const opcode = this.buffer[0] & 0x0f;
-      if (opcode === 1) this.messages.push(this.buffer.subarray(at, at + len).toString("utf8"));
+      if (opcode === 1) {
+        this.messages.push(this.buffer.subarray(at, at + len).toString("utf8"));
+        this.arrivedNs.push(process.hrtime.bigint());  // CLOCK_MONOTONIC, as imud_t_in_ns
+      }
       this.buffer = this.buffer.subarray(at + len);
     }
   }
@@ -154,6 +158,25 @@ async function main() {
     assert.ok(objs.some((o) => o.class === "IMUD_STATS" && o.devices.length === 2), "IMUD_STATS once a second");
     ws.close();
     log(`WebSocket: ${atts.length} ATT of sim:wobble at ${rate.toFixed(2)} Hz, equal to the TCP stream's`);
+
+    // Delay from an estimate entering the tracker to its WebSocket message arriving here.
+    const timed = new RawWebSocket(httpPort);
+    await waitFor("timed client upgraded", () => timed.upgraded, 5000);
+    timed.send('?WATCH={"enable":true,"json":true,"timing":true,"device":"sim:wobble"};');
+    await sleep(2000);
+    const delaysMs = [];
+    timed.messages.forEach((m, i) => {
+      for (const line of m.split("\r\n").filter(Boolean)) {
+        const o = JSON.parse(line);
+        if (o.class === "ATT") delaysMs.push(Number(timed.arrivedNs[i] - BigInt(o.imud_t_in_ns)) / 1e6);
+      }
+    });
+    timed.close();
+    delaysMs.sort((a, b) => a - b);
+    const median = delaysMs[Math.floor(delaysMs.length / 2)], p95 = delaysMs[Math.floor(delaysMs.length * 0.95)];
+    log(`delay estimate→WebSocket message received (every estimate): median ${median.toFixed(2)} ms, ` +
+        `p95 ${p95.toFixed(2)} ms (n=${delaysMs.length})`);
+    assert.ok(delaysMs.length > 200 && median >= 0 && median < 100, "WebSocket delay out of range");
 
     // A browser that stops reading: its messages are dropped; nobody else notices.
     const stuck = new RawWebSocket(httpPort);
