@@ -25,7 +25,7 @@ namespace {
 struct FuseOptions {
   std::string input;
   std::string output;
-  std::string filter = "complementary";
+  std::string filter = "layered";
   std::string init = "auto";
   std::string integrator = "coning";
   std::string remap = "identity";

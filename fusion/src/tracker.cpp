@@ -8,7 +8,7 @@
 
 namespace imud::fusion {
 
-std::vector<std::string> known_filter_names() { return {"complementary", "gyro", "layered"}; }
+std::vector<std::string> known_filter_names() { return {"layered", "complementary", "gyro"}; }
 
 std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config) {
   if (config.filter == "gyro") return std::make_unique<GyroFilter>(config.integrator);

@@ -56,7 +56,7 @@ uri = "sim:default"
   EXPECT_EQ(c.devices[0].tracker.complementary.integral_gain_per_s2, 0.01);
   EXPECT_DOUBLE_EQ(c.devices[0].tracker.rest.min_duration_s, 0.5);
   ASSERT_TRUE(c.devices[0].tracker.initial_q_world_body);
-  EXPECT_EQ(c.devices[1].tracker.filter, "complementary");
+  EXPECT_EQ(c.devices[1].tracker.filter, "layered");
   EXPECT_EQ(device_paths(c.devices), (std::vector<std::string>{"left", "sim:default"}));
 }
 

@@ -82,6 +82,13 @@ SensorModel realistic_sensors(std::uint64_t seed) {
   return m;
 }
 
+// The complementary filter's tests name it (the tracker's default filter is the layered one).
+TrackerConfig complementary_config() {
+  TrackerConfig c;
+  c.filter = "complementary";
+  return c;
+}
+
 TEST(GyroFilter, LearnsBiasAtStartupRestAndIntegrates) {
   const DelayedMotion dm;
   SensorModel sensors = realistic_sensors(1);
@@ -116,7 +123,7 @@ TEST(GyroFilter, WithoutRestTheBiasDrifts) {
 TEST(ComplementaryFilter, TracksMotionWithBiasAndNoise9D) {
   const DelayedMotion dm;
   SensorModel sensors = realistic_sensors(3);
-  Tracker t(TrackerConfig{});
+  Tracker t(complementary_config());
   const RunStats st = run(t, sensors, [&](double s) { return dm.q(s); }, [&](double s) { return dm.w(s); },
                           200.0, 63.0, 3.0);
   EXPECT_LT(st.rms_inclination_deg, 0.5);
@@ -128,7 +135,7 @@ TEST(ComplementaryFilter, ConvergesFromAWrongInitialOrientation) {
   // Given a 40° wrong start, gravity and the magnetometer pull it to the truth.
   const Quat truth(Eigen::AngleAxisd(0.5, Vec3(1, -2, 0.5).normalized()));
   SensorModel sensors = realistic_sensors(4);
-  TrackerConfig c;
+  TrackerConfig c = complementary_config();
   c.initial_q_world_body = Quat(Eigen::AngleAxisd(40.0 / kRad2Deg, Vec3(0.2, 1, 0.3).normalized())) * truth;
   Tracker t(c);
   const RunStats st = run(t, sensors, [&](double) { return truth; }, [](double) { return Vec3::Zero(); },
@@ -140,7 +147,7 @@ TEST(ComplementaryFilter, Without6DMagnetometerHeadingIsFreeButInclinationHolds)
   const DelayedMotion dm;
   SensorModel sensors = realistic_sensors(5);
   sensors.with_mag = false;
-  Tracker t(TrackerConfig{});
+  Tracker t(complementary_config());
   const RunStats st = run(t, sensors, [&](double s) { return dm.q(s); }, [&](double s) { return dm.w(s); },
                           200.0, 63.0, 3.0);
   EXPECT_LT(st.rms_inclination_deg, 0.5);
@@ -174,7 +181,7 @@ TEST(ComplementaryFilter, MagnetometerNeverTiltsRollAndPitch) {
 TEST(ComplementaryFilter, RejectsLinearAccelerationAndMagneticDisturbance) {
   const DelayedMotion dm;
   SensorModel sensors = realistic_sensors(6);
-  TrackerConfig c;
+  TrackerConfig c = complementary_config();
   c.complementary.accel_rejection_m_s2 = 1.0;
   Tracker t(c);
   // 20–25 s: the device moved back and forth sideways, 6 m/s² peak at 1 Hz (a movement that starts
@@ -204,7 +211,7 @@ TEST(ComplementaryFilter, RejectsLinearAccelerationAndMagneticDisturbance) {
 double inclination_rms_under_shaking(std::optional<double> rejection_m_s2) {
   const Quat q_true(Eigen::AngleAxisd(0.4, Vec3(1.0, 0.5, 0.0).normalized()));
   SensorModel sensors;  // ideal sensors: any error is the filter's
-  TrackerConfig c;
+  TrackerConfig c = complementary_config();
   c.initial_q_world_body = q_true;
   c.complementary.accel_rejection_m_s2 = rejection_m_s2;
   Tracker tracker(c);

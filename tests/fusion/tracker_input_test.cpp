@@ -41,8 +41,8 @@ bool unit_and_finite(const Estimate& e) {
 
 TEST(TrackerConfig, DefaultsAndNames) {
   const TrackerConfig c;
-  EXPECT_EQ(c.filter, "complementary");
-  EXPECT_EQ(known_filter_names().front(), "complementary");
+  EXPECT_EQ(c.filter, "layered");
+  EXPECT_EQ(known_filter_names().front(), "layered");
   for (const auto& name : known_filter_names()) {
     TrackerConfig k;
     k.filter = name;

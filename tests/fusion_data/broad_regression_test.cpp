@@ -122,7 +122,9 @@ Scores score(const Trial& trial, const std::vector<StampedOrientation>& estimate
 TEST(BroadRegression, SlowRotationTrial02) {
   const auto trial = load_trial("02_undisturbed_slow_rotation_B");
   if (!trial) GTEST_SKIP() << "BROAD trial 02 not found under " << kBroadDir;
-  const Scores s = score(*trial, run_tracker(*trial, TrackerConfig{}));
+  TrackerConfig complementary;
+  complementary.filter = "complementary";
+  const Scores s = score(*trial, run_tracker(*trial, complementary));
   // At the time of writing: 1.149 / 1.018 / 0.535 (the full trial, as in the BROAD table).
   EXPECT_LT(s.total_deg, 1.3);
   EXPECT_LT(s.heading_deg, 1.15);
@@ -135,6 +137,7 @@ TEST(BroadRegression, FastTranslationTrial16WithAccelRejection) {
   const auto trial = load_trial("16_undisturbed_fast_translation_B");
   if (!trial) GTEST_SKIP() << "BROAD trial 16 not found under " << kBroadDir;
   TrackerConfig config;
+  config.filter = "complementary";
   config.complementary.accel_rejection_m_s2 = 5.0;
   const Scores s = score(*trial, run_tracker(*trial, config, 80'000'000'000));
   std::printf("trial 16 (to 80 s, rejection 5 m/s^2): total %.3f heading %.3f inclination %.3f deg\n",

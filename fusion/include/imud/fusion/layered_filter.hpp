@@ -16,9 +16,14 @@
 //   heading angle toward it. Being a rotation about the vertical applied last, it cannot tilt roll or
 //   pitch. Disturbances (norm, dip) switch it off (mag_disturbance.hpp), and the gyro rides them out.
 // - Gyro bias: a Kalman filter (bias_kalman.hpp) fed at rest by the low-passed gyro and in motion by
-//   the tilt correction itself: a residual bias turns I at R b, and that is exactly the rate the tilt
-//   layer has to correct.
-// This is the structure of VQF (Laidig and Seel, Information Fusion 91, 2023), written from the paper.
+//   the layers' own corrections: a residual bias turns I at R b, and that is exactly the rate the
+//   tilt layer (horizontal rows) and, in 9D with an undisturbed field, the heading layer (vertical
+//   row) have to correct. The corrections are summed over bias_window_s and the Kalman filter steps
+//   once per window.
+// This is the structure of VQF (Laidig and Seel, Information Fusion 91, 2023), written from the
+// paper; beyond it: the vertical bias from the heading layer, gyro samples read as interval means
+// with a coning term, the first field reference learnt without rotation, and a per-sample path with
+// no Kalman step, no asin and no atan2 in the steady state.
 
 #include "imud/fusion/bias_kalman.hpp"
 #include "imud/fusion/butterworth_lowpass.hpp"

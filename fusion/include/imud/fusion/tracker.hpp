@@ -32,13 +32,14 @@
 namespace imud::fusion {
 
 struct TrackerConfig {
-  /// One of known_filter_names(): "gyro" or "complementary" (default).
-  std::string filter = "complementary";
+  /// One of known_filter_names(): "layered" (default), "complementary" or "gyro".
+  std::string filter = "layered";
   /// Parameters of the complementary filter (its integrator is taken from `integrator` below).
   ComplementaryParams complementary;
   /// Parameters of the layered filter (its integrator is taken from `integrator` below).
   LayeredParams layered;
-  /// Strapdown method of every filter; default coning (see integrators.hpp).
+  /// Strapdown method of every filter; default coning (see integrators.hpp). The layered filter
+  /// uses it only with rates_are_interval_means off (it reads gyro samples as interval means).
   IntegratorKind integrator = IntegratorKind::coning;
   /// Mounting: body axes from sensor axes (see axis_remap.hpp); default identity.
   AxisRemap axis_remap;
