@@ -264,7 +264,9 @@ void LayeredFilter::update(const FilterStep& step) {
     const Vec3 omega = step.omega_body_rad_s - bias_.bias_rad_s();
     q_world_body_ = (q_world_body_ * exp_rotation_vector_fast(omega * *params_.output_lead_s)).normalized();
   }
-  if (!accel_lp_.settled(params_.accel_tau_s)) status_ |= kStatusInitializing;
+  // Start-up lasts while the accelerometer low-pass is still averaging (a device without an
+  // accelerometer has no tilt start-up to wait for).
+  if (step.accel_m_s2 && !accel_lp_.settled(params_.accel_tau_s)) status_ |= kStatusInitializing;
 }
 
 }  // namespace imud::fusion

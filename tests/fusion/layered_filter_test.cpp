@@ -201,6 +201,7 @@ TEST(LayeredFilter, GyroAloneIsExactStrapdown) {
   const Quat expected = exp_rotation_vector(omega * 10.0);
   EXPECT_LT(angle_between(f.q_world_body(), expected), 1e-9);
   EXPECT_NE(f.status() & kStatusAccelRejected, 0u);
+  EXPECT_EQ(f.status() & kStatusInitializing, 0u);  // no accelerometer: no tilt start-up to wait for
 }
 
 TEST(LayeredFilter, LatencyCompensationPredictsWithTheCurrentRate) {
