@@ -1,3 +1,7 @@
+# The web server's pure parts: which files it serves, its configuration.
+imud_add_test_suite(imud_web_tests http_files_test.cpp http_config_test.cpp)
+target_link_libraries(imud_web_tests PRIVATE imud_daemon_core)
+
 # The live display, tested in a real browser: Debian's headless Chromium driven by playwright-core
 # (node_modules, installed by scripts/deps.sh with npm ci) against the real imud on the simulator.
 find_program(IMUD_NODE node)

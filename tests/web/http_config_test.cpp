@@ -1,0 +1,55 @@
+// The [http] section of the configuration file.
+#include "config.hpp"
+
+#include <gtest/gtest.h>
+
+namespace imud::daemon {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_config(text, "imud.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(HttpConfig, OffUnlessAskedFor) { EXPECT_FALSE(parse_config("", "imud.toml").http); }
+
+TEST(HttpConfig, AnEmptySectionServesOnLoopback) {
+  const auto c = parse_config("[http]\n", "imud.toml");
+  ASSERT_TRUE(c.http);
+  EXPECT_EQ(c.http->listen.host, "127.0.0.1");
+  EXPECT_EQ(c.http->listen.port, kDefaultHttpPort);
+  EXPECT_EQ(c.http->queue_limit, 64u);
+  EXPECT_TRUE(c.http->web_root.empty());
+}
+
+TEST(HttpConfig, AllKeys) {
+  const auto c = parse_config(R"(
+[http]
+listen = "[::1]:9000"
+root = "/usr/share/imud/web"
+modules = "/usr/share/imud/node_modules"
+queue_limit = 16
+)",
+                              "imud.toml");
+  ASSERT_TRUE(c.http);
+  EXPECT_EQ(c.http->listen.host, "::1");
+  EXPECT_EQ(c.http->listen.port, 9000);
+  EXPECT_EQ(c.http->web_root, "/usr/share/imud/web");
+  EXPECT_EQ(c.http->modules_root, "/usr/share/imud/node_modules");
+  EXPECT_EQ(c.http->queue_limit, 16u);
+}
+
+TEST(HttpConfig, MistakesNameTheKey) {
+  EXPECT_EQ(error_of("[http]\nlisten = \"nowhere\"\n"),
+            "imud.toml:2:10: http.listen: expected HOST:PORT, e.g. \"127.0.0.1:2948\"");
+  EXPECT_EQ(error_of("[http]\nport = 80\n").substr(0, 26), "imud.toml:2:1: http.port: ");
+  EXPECT_EQ(error_of("[http]\nqueue_limit = 0\n"), "imud.toml:2:15: http.queue_limit: must be in 1..1048576");
+  EXPECT_EQ(error_of("http = 1\n"), "imud.toml:1:8: http: expected a table");
+}
+
+}  // namespace
+}  // namespace imud::daemon
