@@ -66,12 +66,16 @@ function board(name) {
   const nose = new THREE.Mesh(new THREE.BoxGeometry(0.25, 0.4, 0.11),
                               new THREE.MeshStandardMaterial({ color: 0xe0c341, roughness: 0.5 }));
   nose.position.set(0.78, 0, 0.01);
-  group.add(pcb, chip, nose, axes(1.35, ["x", "y", "z"], { radius: 0.018 }));
+  // The model is drawn as the device looks in FLU (chip up). In NED the body frame is FRD, turned
+  // by π about x from FLU, so the model turns back by π: the same device looks the same in both.
+  const model = new THREE.Group();
+  model.add(pcb, chip, nose);
+  group.add(model, axes(1.35, ["x", "y", "z"], { radius: 0.018 }));
   const label = textSprite(name, "#d8dee6", 0.22);
   label.position.set(0, 0, 1.0);
   const holder = new THREE.Group();  // label stays upright-ish: not turned with the board
   holder.add(group, label);
-  return { holder, body: group, label, target: new THREE.Quaternion(), hasTarget: false };
+  return { holder, body: group, model, label, target: new THREE.Quaternion(), hasTarget: false };
 }
 
 export class OrientationView {
@@ -83,9 +87,8 @@ export class OrientationView {
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(0x0f1318);
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x303840, 2.0));
-    const sun = new THREE.DirectionalLight(0xffffff, 1.6);
-    sun.position.set(3, -4, 8);
-    this.scene.add(sun);
+    this.sun = new THREE.DirectionalLight(0xffffff, 1.6);
+    this.scene.add(this.sun);
 
     const grid = new THREE.GridHelper(12, 24, 0x3a4450, 0x252c35);
     grid.rotation.x = Math.PI / 2;  // GridHelper lies in x-z; the world's horizontal plane is x-y
@@ -104,6 +107,8 @@ export class OrientationView {
     if (this.worldAxes) this.scene.remove(this.worldAxes);
     this.worldAxes = axes(2.2, frame === "NED" ? ["N", "E", "D"] : ["E", "N", "U"], { radius: 0.012 });
     this.scene.add(this.worldAxes);
+    this.sun.position.set(3, -4, frame === "NED" ? -8 : 8);  // from above either way
+    for (const b of this.boards.values()) b.model.rotation.x = frame === "NED" ? Math.PI : 0;
     this.resetCamera();
   }
 
@@ -135,6 +140,7 @@ export class OrientationView {
         this.scene.add(b.holder);
       }
       const b = this.boards.get(path);
+      b.model.rotation.x = this.frame === "NED" ? Math.PI : 0;
       b.holder.position.set((i - (paths.length - 1) / 2) * kBoardSpacing, 0, 0);
       b.label.position.set(0, 0, this.frame === "NED" ? -1.0 : 1.0);
     });
