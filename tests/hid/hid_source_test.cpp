@@ -190,6 +190,24 @@ TEST(HidSource, ForcedDecoderOnAnUnknownDevice) {
   EXPECT_NEAR(samples[0].gyro_rad_s.x(), kDeg, 1e-12);
 }
 
+TEST(HidSource, PermissionErrorIsReportedAndRetriedNotThrown) {
+  int attempts = 0;
+  HidSource source("hid:/dev/hidraw5", fast_options(), [&attempts](const HidTarget&) -> std::unique_ptr<HidDevice> {
+    ++attempts;
+    throw HidPermissionError("permission denied opening /dev/hidraw5: install the udev rule");
+  });
+  fusion::ImuSample s;
+  EXPECT_EQ(source.read(s, 30ms), ReadStatus::timeout);
+  EXPECT_FALSE(source.connected());
+  EXPECT_GE(attempts, 2);  // it keeps trying, with backoff (the rule may be installed meanwhile)
+  EXPECT_EQ(source.opens(), 0U);
+}
+
+TEST(HidSource, ExpandLeavesOtherUrisAlone) {
+  EXPECT_EQ(expand_hid_auto(parse_device_uri("hid:054c:09cc")), (std::vector<std::string>{"hid:054c:09cc"}));
+  EXPECT_EQ(expand_hid_auto(parse_device_uri("serial:/dev/ttyUSB0")), (std::vector<std::string>{"serial:/dev/ttyUSB0"}));
+}
+
 TEST(HidRecording, ParseErrorsNameTheLine) {
   auto error_of = [](const std::string& text) -> std::string {
     try {
