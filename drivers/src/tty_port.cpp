@@ -1,5 +1,7 @@
 #include "imud/drivers/serial_port.hpp"
 
+#include "tty_baud.hpp"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <termios.h>
@@ -13,18 +15,6 @@ namespace imud::drivers {
 
 namespace {
 
-speed_t to_speed(int baud) {
-  switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 921600: return B921600;
-    default: return B115200;
-  }
-}
 
 class TtyTransport final : public Transport {
  public:
@@ -76,9 +66,11 @@ std::unique_ptr<Transport> open_tty(const std::string& path, const SerialSetting
   t.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | PARENB | PARODD);
   if (settings.stop_bits == 2) t.c_cflag |= CSTOPB;
   if (settings.parity != 'n') t.c_cflag |= PARENB | (settings.parity == 'o' ? PARODD : 0);
-  ::cfsetispeed(&t, to_speed(settings.baud));
-  ::cfsetospeed(&t, to_speed(settings.baud));
   if (::tcsetattr(fd, TCSANOW, &t) != 0) throw TransportError(path + ": cannot configure: " + std::strerror(errno));
+  // The speed last and by number, so every rate works, not only those with a Bnnn constant.
+  if (settings.baud <= 0) throw TransportError(path + ": baud must be > 0, got " + std::to_string(settings.baud));
+  if (const int err = set_tty_baud(fd, settings.baud); err != 0)
+    throw TransportError(path + ": cannot set " + std::to_string(settings.baud) + " baud: " + std::strerror(err));
   return transport;
 }
 

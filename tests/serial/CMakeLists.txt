@@ -7,5 +7,6 @@ imud_add_test_suite(imud_serial_tests
   host_time_smoother_test.cpp
   protocol_detector_test.cpp
   serial_source_pty_test.cpp
+  tty_baud_test.cpp
 )
 target_link_libraries(imud_serial_tests PRIVATE imud::drivers)
