@@ -23,6 +23,8 @@ add_library(imud_drivers
   # Serial transport and source.
   src/serial_port.cpp
   src/tty_port.cpp
+  src/tty_baud.cpp
+  src/raw_capture.cpp
   src/pseudo_terminal.cpp
   src/serial_source.cpp
   # HID: descriptor parser, pure decoders, hidapi transport, recorded streams, the device loop.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <thread>
 
 namespace imud::daemon {
@@ -31,6 +32,20 @@ std::int64_t SampleClock::unix_ns(std::int64_t timestamp_ns) {
     offset_ns_ = now_ns(std::chrono::system_clock::now()) - timestamp_ns;
   }
   return timestamp_ns + offset_ns_;
+}
+
+std::int64_t SessionTimeline::map(std::int64_t device_ns, std::int64_t steady_ns) {
+  if (!session_started_) {
+    session_started_ = true;
+    offset_ns_ = 0;
+    if (has_last_ && device_ns <= last_out_ns_)
+      offset_ns_ = last_out_ns_ + std::max<std::int64_t>(1, steady_ns - last_steady_ns_) - device_ns;
+  }
+  const std::int64_t out = device_ns + offset_ns_;
+  has_last_ = true;
+  last_out_ns_ = out;
+  last_steady_ns_ = steady_ns;
+  return out;
 }
 
 DeviceRunner::DeviceRunner(std::string path, std::unique_ptr<drivers::Source> source,
@@ -102,11 +117,33 @@ void DeviceRunner::run() {
 
 bool DeviceRunner::stream() {
   // A new tracker and sample clock per session: after a reconnect the device may count from zero.
-  fusion::Tracker tracker(tracker_config_);
-  DeviceInfo info{path_, source_->driver(), now_ns(std::chrono::system_clock::now())};
-  sinks_.on_device(info);
-  device_log()->info("{}: started ({}, driver {})", path_, source_->uri(), source_->driver());
+  std::optional<fusion::Tracker> tracker;
   SampleClock clock;
+  DeviceInfo info{path_, source_->driver(), std::nullopt};
+  bool announced_up = false;
+  // Announces the device as present (a new session: fresh tracker, clock and time line) or gone.
+  const auto announce = [&](bool up) {
+    announced_up = up;
+    if (up) {
+      tracker.emplace(tracker_config_);
+      clock = SampleClock{};
+      timeline_.new_session();
+      info.driver = source_->driver();
+      info.activated_unix_ns = now_ns(std::chrono::system_clock::now());
+      device_log()->info("{}: started ({}, driver {})", path_, source_->uri(), info.driver);
+    } else {
+      info.activated_unix_ns.reset();
+      if (tracker) {
+        const auto& c = tracker->counters();
+        device_log()->info("{}: {} samples in, {} estimates, {} dropped", path_, c.samples_in,
+                           c.samples_accepted, c.dropped());
+      }
+    }
+    sinks_.on_device(info);
+  };
+  if (sinks_.on_raw) source_->set_raw_sink(sinks_.on_raw);
+  if (source_->connected()) announce(true);
+
   std::uint64_t dropped_logged = 0;
   auto last_drop_log = std::chrono::steady_clock::time_point{};
   bool ended = false;
@@ -118,19 +155,32 @@ bool DeviceRunner::stream() {
       // the simulator or a packet of a USB IMU becomes one batch.
       fusion::ImuSample sample;
       auto status = source_->read(sample, kReadTimeout);
+      if (source_->connected() != announced_up) {
+        if (announced_up) {
+          device_log()->warn("{}: device gone; waiting for it to come back", path_);
+          announce(false);
+        } else {
+          announce(true);
+          dropped_logged = 0;
+        }
+      }
+      if (status == drivers::ReadStatus::sample && !announced_up) announce(true);  // data means present
       if (status == drivers::ReadStatus::sample) {
         batch = std::make_shared<ReportBatch>();
         batch->reserve(8);
         while (status == drivers::ReadStatus::sample) {
           Report& report = batch->emplace_back();
           report.t_in_ns = now_ns(std::chrono::steady_clock::now());
-          report.estimate = tracker.update(sample);
+          sample.timestamp_ns = timeline_.map(sample.timestamp_ns, report.t_in_ns);
+          report.estimate = tracker->update(sample);
           report.unix_ns = clock.unix_ns(sample.timestamp_ns);
           report.sample = sample;
-          if (batch->size() >= max_batch_ || stop_) break;
+          // Not cut short by stop_: samples the source has decoded already come from bytes it has
+          // read (and recorded as raw), so they are taken before stopping and nothing is lost.
+          if (batch->size() >= max_batch_) break;
           status = source_->read(sample, std::chrono::milliseconds(0));
         }
-        const auto& counters = tracker.counters();
+        const auto& counters = tracker->counters();
         if (counters.dropped() > dropped_logged) {
           const auto now = std::chrono::steady_clock::now();
           if (now - last_drop_log >= std::chrono::seconds(1)) {  // rate-limited: at most once a second
@@ -154,11 +204,7 @@ bool DeviceRunner::stream() {
     device_log()->error("{}: stopped: {}", path_, e.what());
     if (batch && !batch->empty()) sinks_.on_reports(std::move(batch));  // what was read before
   }
-  const auto& c = tracker.counters();
-  device_log()->info("{}: {} samples in, {} estimates, {} dropped", path_, c.samples_in, c.samples_accepted,
-                     c.dropped());
-  info.activated_unix_ns.reset();
-  sinks_.on_device(info);
+  if (announced_up) announce(false);
   return ended;
 }
 

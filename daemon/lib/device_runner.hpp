@@ -27,6 +27,8 @@ struct RunnerSinks {
   /// Only for sources that are not real time: returns when the publisher has room for more
   /// (it may give up waiting, and then a client that stopped reading gets dropped). Empty: never wait.
   std::function<void(const std::atomic<bool>& stop)> wait_for_room;
+  /// The raw bytes of a byte-stream device (Source::set_raw_sink), for recording. Reader thread.
+  drivers::Source::RawSink on_raw;
 };
 
 /// Wall-clock time of a sample: device timestamps that already look like Unix time (after
@@ -39,6 +41,27 @@ class SampleClock {
  private:
   bool started_ = false;
   std::int64_t offset_ns_ = 0;
+};
+
+/// One increasing time line for a device across its sessions. A device that comes back after an
+/// unplug, or is reopened after a failed read, may count again from zero (its clock restarted with
+/// it): its timestamps are then shifted to continue after the last one handed out, plus the steady
+/// time that passed in between, so recordings and clients never see time go backwards and a replay
+/// sees the absence as a gap. A session whose clock went on counting (Unix time, host time) is not
+/// shifted.
+class SessionTimeline {
+ public:
+  /// The next timestamp given is the first of a new session.
+  void new_session() { session_started_ = false; }
+  /// The timestamp to publish for a sample stamped `device_ns`, read at `steady_ns`.
+  std::int64_t map(std::int64_t device_ns, std::int64_t steady_ns);
+
+ private:
+  bool session_started_ = false;
+  std::int64_t offset_ns_ = 0;
+  bool has_last_ = false;
+  std::int64_t last_out_ns_ = 0;
+  std::int64_t last_steady_ns_ = 0;
 };
 
 /// Opens the device; throws when it cannot (not there yet, unplugged, no permission).
@@ -77,7 +100,9 @@ class DeviceRunner {
 
  private:
   void run();
-  /// Reads and publishes until the source ends (true), throws or is told to stop (false).
+  /// Reads and publishes until the source ends (true), throws or is told to stop (false). A source
+  /// that goes away and comes back by itself (Source::connected()) is announced gone and back, and
+  /// each time back it gets a fresh tracker, as a reopened device does.
   bool stream();
   /// Opens the source, waiting between attempts; false when told to stop first.
   bool open_with_retry(std::chrono::milliseconds& backoff);
@@ -91,6 +116,7 @@ class DeviceRunner {
   SourceFactory reopen_;
   RetryPolicy retry_;
   std::size_t max_batch_ = kMaxBatch;
+  SessionTimeline timeline_;  // across reconnects, so it lives here and not in stream()
   std::atomic<bool> stop_{false};
   std::atomic<bool> finished_{false};
   std::thread thread_;

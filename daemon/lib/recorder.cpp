@@ -1,5 +1,7 @@
 #include "recorder.hpp"
 
+#include "imud/drivers/raw_capture.hpp"
+
 #include <filesystem>
 #include <stdexcept>
 
@@ -48,16 +50,12 @@ void DeviceRecorder::write_raw(std::int64_t receive_ns, std::span<const std::uin
     const std::string path = (fs::path(directory_) / "raw.bin").string();
     raw_.reset(std::fopen(path.c_str(), "wb"));
     if (!raw_) throw std::runtime_error("record: cannot create " + path);
-    const std::string header = "# imud raw capture: " + uri_ + "; records: int64 receive_ns, uint32 length, bytes (LE)\n";
+    const std::string header = drivers::raw_capture_header(uri_);
     std::fwrite(header.data(), 1, header.size(), raw_.get());
   }
-  std::uint8_t head[12];
-  const auto t = static_cast<std::uint64_t>(receive_ns);
-  const auto n = static_cast<std::uint32_t>(bytes.size());
-  for (int i = 0; i < 8; ++i) head[i] = static_cast<std::uint8_t>(t >> (8 * i));
-  for (int i = 0; i < 4; ++i) head[8 + i] = static_cast<std::uint8_t>(n >> (8 * i));
-  std::fwrite(head, 1, sizeof head, raw_.get());
-  std::fwrite(bytes.data(), 1, bytes.size(), raw_.get());
+  raw_record_.clear();
+  drivers::append_raw_record(raw_record_, receive_ns, bytes);
+  std::fwrite(raw_record_.data(), 1, raw_record_.size(), raw_.get());
 }
 
 void DeviceRecorder::flush() {

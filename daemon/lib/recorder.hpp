@@ -2,8 +2,9 @@
 // Recording, per device, into DIR/<device>/ (PROTOCOL.md, "Recording layout"):
 //   imu.csv        the samples as the device delivered them, EuRoC-style CSV with magnetometer columns
 //   estimate.tum   the estimates, TUM trajectory (q_world_body, world ENU)
-//   raw.bin        for byte-stream devices: the raw bytes with receive timestamps (hook; no such
-//                  device exists yet, so the file is only created on the first write_raw())
+//   raw.bin        for byte-stream devices (serial): the raw bytes with receive timestamps, a raw
+//                  capture (imud/drivers/raw_capture.hpp) that `replay:` decodes again; created
+//                  on the first write_raw()
 // Writes come from the device's reader thread; flush() comes from the event loop's timer at least
 // once a second, so a crash loses at most a second, and a line cut short is dropped on replay.
 
@@ -19,6 +20,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace imud::daemon {
 
@@ -51,6 +53,7 @@ class DeviceRecorder {
   std::unique_ptr<formats::EurocCsvWriter> samples_;
   std::unique_ptr<formats::TumWriter> estimates_;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> raw_{nullptr, &std::fclose};
+  std::vector<std::uint8_t> raw_record_;  // one record, reused
 };
 
 }  // namespace imud::daemon

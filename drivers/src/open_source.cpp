@@ -1,6 +1,7 @@
 #include "imud/drivers/open_source.hpp"
 
 #include "imud/drivers/hid/hid_source.hpp"
+#include "imud/drivers/raw_capture.hpp"
 #include "imud/drivers/replay_source.hpp"
 #include "imud/drivers/serial_source.hpp"
 #include "imud/drivers/sim_source.hpp"
@@ -12,8 +13,11 @@ namespace imud::drivers {
 std::vector<std::string> supported_schemes() { return {"sim", "replay", "serial", "hid"}; }
 
 std::unique_ptr<Source> open_source(const DeviceUri& uri) {
-  if (uri.scheme == "replay")
+  if (uri.scheme == "replay") {
+    if (is_raw_capture(uri.path))
+      return std::make_unique<RawCaptureSource>(uri.text, uri.path, parse_replay_options(uri));
     return std::make_unique<ReplaySource>(uri.text, uri.path, parse_replay_options(uri));
+  }
   if (uri.scheme == "sim") return make_sim_source(uri);
   if (uri.scheme == "serial") return make_serial_source(uri);
   if (uri.scheme == "hid") return hid::make_hid_source(uri);

@@ -145,6 +145,7 @@ ReadStatus SerialSource::read(fusion::ImuSample& sample, std::chrono::millisecon
     if (n == 0) continue;
     const auto bytes = std::span<const std::uint8_t>(buffer).first(n);
     const std::int64_t host_ns = steady_now_ns();
+    if (raw_sink_) raw_sink_(host_ns, bytes);
     if (decoder_) {
       decoder_->feed(bytes, host_ns);
     } else if (detector_) {

@@ -50,7 +50,8 @@ class SerialSource final : public Source {
   std::string driver() const override;
 
   /// The port is open and has not failed since.
-  bool connected() const { return connected_.load(); }
+  bool connected() const override { return connected_.load(); }
+  void set_raw_sink(RawSink sink) override { raw_sink_ = std::move(sink); }
   /// Times the port was (re)opened successfully.
   std::uint64_t opens() const { return opens_.load(); }
 
@@ -67,6 +68,7 @@ class SerialSource final : public Source {
   std::optional<ProtocolDetector> detector_;
   std::atomic<int> protocol_{-1};  // Protocol once known; driver() may be called from other threads
   std::atomic<bool> connected_{false};
+  RawSink raw_sink_;
   std::atomic<std::uint64_t> opens_{0};
   std::chrono::milliseconds backoff_;
   std::chrono::steady_clock::time_point next_attempt_{};

@@ -5,6 +5,9 @@
 #include "imud/fusion/imu_sample.hpp"
 
 #include <chrono>
+#include <cstdint>
+#include <functional>
+#include <span>
 #include <string>
 
 namespace imud::drivers {
@@ -24,6 +27,17 @@ class Source {
   virtual const std::string& uri() const = 0;
   /// Short driver name for DEVICE objects ("sim", "replay", "witmotion", …).
   virtual std::string driver() const = 0;
+  /// False while a device that reconnects by itself (a serial port that was unplugged) is away;
+  /// read() then keeps returning timeouts until it is back. The reader thread announces each change
+  /// to clients. A source that cannot go away is always connected. Safe to call from any thread.
+  virtual bool connected() const { return true; }
+
+  /// Receives every chunk of bytes a byte-stream device delivers, with the host receive time
+  /// (steady clock, ns) the decoder got with it, on the reader thread: what recording writes as a
+  /// raw capture (raw_capture.hpp).
+  using RawSink = std::function<void(std::int64_t receive_ns, std::span<const std::uint8_t> bytes)>;
+  /// Sources without a byte stream (simulator, replays) ignore it.
+  virtual void set_raw_sink(RawSink sink) { (void)sink; }
 };
 
 }  // namespace imud::drivers
