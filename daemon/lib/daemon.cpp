@@ -5,6 +5,7 @@
 #include "recorder.hpp"
 #include "server.hpp"
 
+#include "imud/drivers/hid/hid_source.hpp"
 #include "imud/drivers/open_source.hpp"
 
 #include <spdlog/spdlog.h>
@@ -35,9 +36,36 @@ void schedule_flush(asio::steady_timer& timer, const std::vector<std::unique_ptr
   });
 }
 
+// hid:auto stands for every HID device that some decoder claims, each a device of its own with the
+// settings given for hid:auto (and its name, numbered). None present at start: hid:auto stays one
+// device that waits for the first.
+DaemonConfig with_hid_auto_expanded(const DaemonConfig& given) {
+  DaemonConfig config = given;
+  config.devices.clear();
+  for (const DeviceConfig& d : given.devices) {
+    std::vector<std::string> uris;
+    if (d.uri.starts_with("hid:auto")) uris = drivers::hid::expand_hid_auto(drivers::parse_device_uri(d.uri));
+    if (uris.empty()) uris.push_back(d.uri);
+    for (std::size_t k = 0; k < uris.size(); ++k) {
+      DeviceConfig one = d;
+      one.uri = uris[k];
+      if (!d.name.empty() && uris.size() > 1) one.name = d.name + "#" + std::to_string(k + 1);
+      config.devices.push_back(std::move(one));
+    }
+  }
+  return config;
+}
+
 }  // namespace
 
-int run_daemon(const DaemonConfig& config) {
+int run_daemon(const DaemonConfig& given) {
+  DaemonConfig config;
+  try {
+    config = with_hid_auto_expanded(given);
+  } catch (const std::exception& e) {
+    daemon_log()->error("{}", e.what());
+    return 1;
+  }
   const auto paths = device_paths(config.devices);
 
   // Check everything that is a mistake in the configuration before anything starts, so it fails at
@@ -104,6 +132,10 @@ int run_daemon(const DaemonConfig& config) {
       asio::post(io, [srv, i, info] { srv->set_device(i, info); });
     };
     auto in_flight = std::make_shared<std::atomic<std::size_t>>(0);  // reports posted, not yet published
+    if (recorder)
+      sinks.on_raw = [recorder](std::int64_t receive_ns, std::span<const std::uint8_t> bytes) {
+        recorder->write_raw(receive_ns, bytes);
+      };
     sinks.on_reports = [&io, srv, www, i, recorder, in_flight](std::shared_ptr<const ReportBatch> batch) {
       if (recorder)
         for (const Report& r : *batch) recorder->write(r.sample, r.estimate);
