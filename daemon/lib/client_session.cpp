@@ -12,6 +12,8 @@ using json = nlohmann::ordered_json;
 
 namespace {
 constexpr std::size_t kMaxBuffersPerWrite = 64;
+// Room for a whole ATT line (about 450 characters with every key) in one allocation.
+constexpr std::size_t kLineCapacity = 640;
 
 std::shared_ptr<spdlog::logger> client_log() {
   static auto log = spdlog::get("client") ? spdlog::get("client") : spdlog::default_logger();
@@ -23,6 +25,7 @@ std::shared_ptr<const std::string> ReportLines::att(WorldFrame frame, bool timin
   auto& slot = att_[(frame == WorldFrame::ned ? 2u : 0u) + (timing ? 1u : 0u)];
   if (!slot && report_.estimate) {
     auto line = std::make_shared<std::string>();
+    line->reserve(kLineCapacity);
     att_line(*line, device_, *report_.estimate, frame, report_.unix_ns,
              timing ? std::optional(report_.t_in_ns) : std::nullopt);
     slot = std::move(line);
@@ -34,6 +37,7 @@ std::shared_ptr<const std::string> ReportLines::imu(bool timing) {
   auto& slot = imu_[timing ? 1u : 0u];
   if (!slot) {
     auto line = std::make_shared<std::string>();
+    line->reserve(kLineCapacity);
     imu_line(*line, device_, report_.sample, report_.unix_ns, timing ? std::optional(report_.t_in_ns) : std::nullopt);
     slot = std::move(line);
   }
@@ -88,6 +92,10 @@ void ClientSession::handle_request(const std::string& text) {
       if (policy_.streaming() && !was_streaming) std::fill(rate_started_.begin(), rate_started_.end(), false);
       send(devices_object(server_.devices()));
       send(watch_object(policy_));
+      // Attitude has no standard NMEA sentence that gpsd's clients read, so imud speaks JSON only;
+      // a client that asked for NMEA is told so instead of waiting for a stream that never comes.
+      if (r.watch.nmea || (policy_.enable && !policy_.json))
+        send(error_object("imud streams JSON only: NMEA output is not supported; send \"json\":true"));
       break;
     }
     case Request::Kind::poll: {

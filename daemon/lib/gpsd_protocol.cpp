@@ -1,7 +1,10 @@
 #include "gpsd_protocol.hpp"
 
 #include <cmath>
+#include <algorithm>
+#include <cstdio>
 #include <ctime>
+#include <limits>
 
 namespace imud::daemon {
 
@@ -75,9 +78,11 @@ Request parse_watch_body(std::string_view body) {
     } else if (key == "device") {
       if (!value.is_string()) return error_request("WATCH: 'device' must be a string");
       r.watch.device = value.get<std::string>();
+    } else if (key == "nmea") {
+      r.watch.nmea = read_bool(value).value_or(false);
     }
-    // Other gpsd keys (nmea, raw, scaled, split24, pps, …) are accepted and ignored: gpsd's own
-    // clients send them, and imud has nothing to change for them.
+    // Other gpsd keys (raw, scaled, split24, pps, …) are accepted and ignored: gpsd's own clients
+    // send them, and imud has nothing to change for them.
   }
   return r;
 }
@@ -199,20 +204,38 @@ json devices_object(const std::vector<DeviceInfo>& devices) {
   return json{{"class", "DEVICES"}, {"devices", std::move(list)}};
 }
 
-std::string iso8601_utc(std::int64_t unix_ns) {
+void append_iso8601_utc(std::string& out, std::int64_t unix_ns) {
   std::int64_t seconds = unix_ns / 1'000'000'000;
   std::int64_t rem_ns = unix_ns % 1'000'000'000;
   if (rem_ns < 0) {
     rem_ns += 1'000'000'000;
     --seconds;
   }
-  const std::time_t t = static_cast<std::time_t>(seconds);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
-                tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(rem_ns / 1'000'000));
-  return buf;
+  // The date and time of day change once a second, the milliseconds on every line: the second is
+  // formatted once (per thread) and only the milliseconds are written each time.
+  thread_local std::int64_t formatted_seconds = std::numeric_limits<std::int64_t>::min();
+  thread_local char formatted[80];
+  thread_local int formatted_length = 0;
+  if (seconds != formatted_seconds) {
+    const std::time_t t = static_cast<std::time_t>(seconds);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    formatted_length = std::snprintf(formatted, sizeof formatted, "%04d-%02d-%02dT%02d:%02d:%02d",
+                                     tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min,
+                                     tm.tm_sec);
+    formatted_seconds = seconds;
+  }
+  const auto ms = static_cast<int>(rem_ns / 1'000'000);
+  const char tail[6] = {'.', static_cast<char>('0' + ms / 100), static_cast<char>('0' + ms / 10 % 10),
+                        static_cast<char>('0' + ms % 10), 'Z', '\0'};
+  out.append(formatted, static_cast<std::size_t>(std::max(formatted_length, 0)));
+  out.append(tail, 5);
+}
+
+std::string iso8601_utc(std::int64_t unix_ns) {
+  std::string out;
+  append_iso8601_utc(out, unix_ns);
+  return out;
 }
 
 }  // namespace imud::daemon

@@ -36,6 +36,7 @@ struct WatchChange {
   std::optional<double> rate_hz;
   std::optional<WorldFrame> frame;
   std::optional<std::string> device;  // "" clears the filter
+  bool nmea = false;                  // "nmea":true was asked for (imud has no NMEA output)
 };
 
 WatchPolicy apply_watch(WatchPolicy policy, const WatchChange& change);
@@ -92,6 +93,8 @@ nlohmann::ordered_json devices_object(const std::vector<DeviceInfo>& devices);
 
 /// "2024-05-01T12:00:00.123Z" (UTC, milliseconds, as gpsd prints times).
 std::string iso8601_utc(std::int64_t unix_ns);
+/// The same text appended to `out`, without a temporary string (every ATT line has one).
+void append_iso8601_utc(std::string& out, std::int64_t unix_ns);
 
 inline constexpr int kProtoMajor = 3;
 inline constexpr int kProtoMinor = 14;

@@ -83,6 +83,7 @@ namespace {
 class ObjectOut {
  public:
   void str(const char* key, std::string_view v) { j_[key] = std::string(v); }
+  void time(const char* key, std::int64_t unix_ns) { j_[key] = iso8601_utc(unix_ns); }
   void integer(const char* key, std::int64_t v) { j_[key] = v; }
   void unsigned_integer(const char* key, std::uint32_t v) { j_[key] = v; }
   void num(const char* key, double v) { put(j_, key, v); }
@@ -109,6 +110,12 @@ class LineOut {
   void str(const char* key, std::string_view v) {
     this->key(key);
     quoted(v);
+  }
+  void time(const char* key, std::int64_t unix_ns) {  // digits, '-', ':', '.': nothing to escape
+    this->key(key);
+    out_ += '"';
+    append_iso8601_utc(out_, unix_ns);
+    out_ += '"';
   }
   void integer(const char* key, std::int64_t v) {
     this->key(key);
@@ -193,7 +200,7 @@ void write_att(Out& out, const std::string& device, const fusion::Estimate& e, W
   static const fusion::EulerSequence kZyx{{2, 1, 0}, fusion::EulerFrame::intrinsic};
   out.str("class", "ATT");
   out.str("device", device);
-  out.str("time", iso8601_utc(unix_ns));
+  out.time("time", unix_ns);
 
   const Quat q_enu = e.q_world_body.normalized();
   const auto enu = fusion::euler_from_quat(kZyx, q_enu);
@@ -225,7 +232,7 @@ void write_imu(Out& out, const std::string& device, const fusion::ImuSample& s, 
                std::optional<std::int64_t> t_in_ns) {
   out.str("class", "IMU");
   out.str("device", device);
-  out.str("time", iso8601_utc(unix_ns));
+  out.time("time", unix_ns);
   put_vec(out, "gyro_x", "gyro_y", "gyro_z", s.gyro_rad_s, kDegPerRad);
   if (s.accel_m_s2) put_vec(out, "acc_x", "acc_y", "acc_z", *s.accel_m_s2, 1.0);
   if (s.mag_uT) put_vec(out, "mag_x", "mag_y", "mag_z", *s.mag_uT, 1.0);

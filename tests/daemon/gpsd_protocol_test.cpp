@@ -69,6 +69,8 @@ TEST(ParseRequest, WatchFieldsAndExtensions) {
   EXPECT_EQ(r.watch.frame, WorldFrame::ned);
   EXPECT_EQ(r.watch.imu, true);
   EXPECT_EQ(r.watch.device, "d");
+  EXPECT_FALSE(r.watch.nmea);
+  EXPECT_TRUE(parse_request(R"(?WATCH={"enable":true,"nmea":true})").watch.nmea);
 }
 
 TEST(ApplyWatch, EnableImpliesJsonAndDisableStops) {
@@ -116,6 +118,14 @@ TEST(Iso8601, FormatsUtcWithMilliseconds) {
   EXPECT_EQ(iso8601_utc(0), "1970-01-01T00:00:00.000Z");
   EXPECT_EQ(iso8601_utc(1'234'567'890'999'999'999LL), "2009-02-13T23:31:30.999Z");
   EXPECT_EQ(iso8601_utc(-1'000'000), "1969-12-31T23:59:59.999Z");
+  // The formatted second is reused within a second and redone for another one, in either direction.
+  EXPECT_EQ(iso8601_utc(1'234'567'890'000'000'000LL), "2009-02-13T23:31:30.000Z");
+  EXPECT_EQ(iso8601_utc(1'234'567'890'500'000'000LL), "2009-02-13T23:31:30.500Z");
+  EXPECT_EQ(iso8601_utc(1'234'567'891'001'000'000LL), "2009-02-13T23:31:31.001Z");
+  EXPECT_EQ(iso8601_utc(1'234'567'890'042'000'000LL), "2009-02-13T23:31:30.042Z");
+  std::string appended = "t=";
+  append_iso8601_utc(appended, 86'400'000'000'000LL + 7'000'000);
+  EXPECT_EQ(appended, "t=1970-01-02T00:00:00.007Z");
 }
 
 }  // namespace

@@ -93,6 +93,14 @@ TEST(ImudE2e, GpsdExchange) {
   } while (reply.is_object() && reply.value("class", "") != "WATCH");
   EXPECT_EQ(reply["enable"], false);
   while (const auto line = c.tcp.read_line(300ms)) EXPECT_EQ(line->find("\"ATT\""), std::string::npos) << *line;
+
+  // NMEA is not spoken: the client is told so, and nothing streams until it asks for JSON.
+  c.send("?WATCH={\"enable\":true,\"json\":false,\"nmea\":true};");
+  const json nmea_error = c.next_of("ERROR");
+  EXPECT_NE(nmea_error.value("message", "").find("JSON only"), std::string::npos) << nmea_error.dump();
+  while (const auto line = c.tcp.read_line(300ms)) EXPECT_EQ(line->find("\"ATT\""), std::string::npos) << *line;
+  c.send("?WATCH={\"json\":true};");
+  EXPECT_EQ(c.next_of("ATT")["device"], path);
 }
 
 TEST(ImudE2e, SeveralDevicesWithTheirOwnSettings) {
