@@ -75,7 +75,7 @@ TEST(Config, SyntaxErrorNamesFileLineAndColumn) {
 
 TEST(Config, SemanticErrorsNameFileLineAndKey) {
   EXPECT_EQ(error_of("\n[[device]]\nuri = \"sim:x\"\nfilter = \"kalman\"\n"),
-            "imud.toml:4:10: device[0].filter: unknown filter 'kalman' (known: complementary, gyro)");
+            "imud.toml:4:10: device[0].filter: unknown filter 'kalman' (known: layered, complementary, gyro)");
   EXPECT_NE(error_of("[[device]]\nuri = \"sim:x\"\naxis_remap = \"x,x,y\"\n").find("imud.toml:3:14: device[0].axis_remap"),
             std::string::npos);
   EXPECT_NE(error_of("listen = \"localhost\"\n").find("imud.toml:1:10: listen: expected HOST:PORT"), std::string::npos);
