@@ -17,3 +17,8 @@ add_dependencies(daemon_load imud imuctl imud_probe)
 add_executable(imud_hid_bench hid_bench.cpp)
 target_link_libraries(imud_hid_bench PRIVATE imud::drivers benchmark::benchmark_main)
 imud_target_defaults(imud_hid_bench)
+
+# Serial protocols: ns per decoded sample (framer + checksum + decoder + assembler), per protocol.
+add_executable(imud_serial_bench serial_bench.cpp)
+target_link_libraries(imud_serial_bench PRIVATE imud::drivers benchmark::benchmark_main)
+imud_target_defaults(imud_serial_bench)
