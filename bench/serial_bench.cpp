@@ -6,6 +6,7 @@
 #include "imud/drivers/protocol.hpp"
 #include "imud/drivers/witmotion/encoder.hpp"
 #include "imud/drivers/ximu3/encoder.hpp"
+#include "imud/fusion/rotation.hpp"
 
 #include <benchmark/benchmark.h>
 
