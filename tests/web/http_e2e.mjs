@@ -41,6 +41,7 @@ class RawWebSocket {
   constructor(port) {
     this.messages = [];
     this.arrivedNs = [];
+    this.partial = "";
     this.buffer = Buffer.alloc(0);
     this.upgraded = false;
     this.key = crypto.randomBytes(16).toString("base64");
@@ -68,10 +69,15 @@ class RawWebSocket {
       if (len === 126) { if (this.buffer.length < 4) return; len = this.buffer.readUInt16BE(2); at = 4; }
       else if (len === 127) { if (this.buffer.length < 10) return; len = Number(this.buffer.readBigUInt64BE(2)); at = 10; }
       if (this.buffer.length < at + len) return;
-      const opcode = this.buffer[0] & 0x0f;
-      if (opcode === 1) {
-        this.messages.push(this.buffer.subarray(at, at + len).toString("utf8"));
-        this.arrivedNs.push(process.hrtime.bigint());  // CLOCK_MONOTONIC, as imud_t_in_ns
+      const opcode = this.buffer[0] & 0x0f, fin = (this.buffer[0] & 0x80) !== 0;
+      // Long messages may come in fragments (a text frame, then continuation frames).
+      if (opcode === 1) this.partial = "";
+      if (opcode === 1 || opcode === 0) {
+        this.partial += this.buffer.subarray(at, at + len).toString("utf8");
+        if (fin) {
+          this.messages.push(this.partial);
+          this.arrivedNs.push(process.hrtime.bigint());  // CLOCK_MONOTONIC, as imud_t_in_ns
+        }
       }
       this.buffer = this.buffer.subarray(at + len);
     }
