@@ -45,7 +45,7 @@ std::shared_ptr<const std::string> ReportLines::imu(bool timing) {
 }
 
 ClientSession::ClientSession(Server& server, asio::ip::tcp::socket socket, std::size_t device_count)
-    : server_(server), socket_(std::move(socket)), next_due_ns_(device_count, 0), rate_started_(device_count, false) {
+    : server_(server), socket_(std::move(socket)), decimator_(device_count) {
   std::error_code ec;
   const auto remote = socket_.remote_endpoint(ec);
   peer_ = ec ? std::string("?") : remote.address().to_string() + ":" + std::to_string(remote.port());
@@ -88,8 +88,7 @@ void ClientSession::handle_request(const std::string& text) {
     case Request::Kind::watch: {
       const bool was_streaming = policy_.streaming();
       policy_ = apply_watch(policy_, r.watch);
-      if (r.watch.rate_hz) std::fill(rate_started_.begin(), rate_started_.end(), false);
-      if (policy_.streaming() && !was_streaming) std::fill(rate_started_.begin(), rate_started_.end(), false);
+      if (r.watch.rate_hz || (policy_.streaming() && !was_streaming)) decimator_.restart();
       send(devices_object(server_.devices()));
       send(watch_object(policy_));
       // Attitude has no standard NMEA sentence that gpsd's clients read, so imud speaks JSON only;
@@ -98,24 +97,9 @@ void ClientSession::handle_request(const std::string& text) {
         send(error_object("imud streams JSON only: NMEA output is not supported; send \"json\":true"));
       break;
     }
-    case Request::Kind::poll: {
-      json att = json::array();
-      std::size_t active = 0;
-      const auto& devices = server_.devices();
-      const auto& latest = server_.latest_reports();
-      for (std::size_t i = 0; i < devices.size(); ++i) {
-        if (devices[i].activated_unix_ns) ++active;
-        if (i < latest.size() && latest[i] && latest[i]->estimate && wants_device(devices[i].path))
-          att.push_back(att_object(devices[i].path, *latest[i]->estimate, policy_.frame, latest[i]->unix_ns,
-                                   policy_.timing ? std::optional(latest[i]->t_in_ns) : std::nullopt));
-      }
-      const auto now = std::chrono::system_clock::now().time_since_epoch();
-      send(json{{"class", "POLL"},
-                {"time", iso8601_utc(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count())},
-                {"active", active},
-                {"att", std::move(att)}});
+    case Request::Kind::poll:
+      send(poll_object(server_.devices(), server_.latest_reports(), policy_));
       break;
-    }
   }
 }
 
@@ -126,19 +110,7 @@ void ClientSession::offer(std::size_t device, const Report& report, ReportLines&
   if (!report.estimate && !policy_.imu) return;
   if (policy_.device && (device >= server_.devices().size() || server_.devices()[device].path != *policy_.device))
     return;
-  if (policy_.rate_hz > 0 && device < next_due_ns_.size()) {
-    // Decimate in sample time, so a replay at any speed keeps the same reports, and the average
-    // rate is exactly the one asked for (the due time advances by whole intervals).
-    const std::int64_t t = report.sample.timestamp_ns;
-    const auto interval_ns = static_cast<std::int64_t>(std::llround(1e9 / policy_.rate_hz));
-    if (!rate_started_[device] || t < next_due_ns_[device] - interval_ns) {
-      rate_started_[device] = true;
-      next_due_ns_[device] = t;
-    }
-    if (t < next_due_ns_[device]) return;
-    next_due_ns_[device] += interval_ns;
-    if (next_due_ns_[device] <= t) next_due_ns_[device] = t + interval_ns;  // fell behind: restart
-  }
+  if (!decimator_.due(device, report.sample.timestamp_ns, policy_.rate_hz)) return;
   if (policy_.imu && !enqueue(lines.imu(policy_.timing))) return;
   if (report.estimate) enqueue(lines.att(policy_.frame, policy_.timing));
 }

@@ -2,6 +2,7 @@
 // One connected client: reads requests, holds its watch policy, and writes queued lines.
 
 #include "gpsd_protocol.hpp"
+#include "report_decimator.hpp"
 #include "report.hpp"
 
 #include <asio.hpp>
@@ -62,8 +63,7 @@ class ClientSession : public std::enable_shared_from_this<ClientSession> {
   std::array<char, 512> read_buffer_{};
   RequestSplitter splitter_;
   WatchPolicy policy_;
-  std::vector<std::int64_t> next_due_ns_;  // per device, in sample time, for the rate limit
-  std::vector<bool> rate_started_;
+  ReportDecimator decimator_;
   std::deque<std::shared_ptr<const std::string>> queue_;
   std::vector<asio::const_buffer> write_buffers_;
   std::size_t in_flight_ = 0;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -268,6 +269,24 @@ void imu_line(std::string& line, const std::string& device, const fusion::ImuSam
   LineOut out(line);
   write_imu(out, device, s, unix_ns, t_in_ns);
   out.finish();
+}
+
+json poll_object(const std::vector<DeviceInfo>& devices, const std::vector<std::optional<Report>>& latest,
+                 const WatchPolicy& policy) {
+  json att = json::array();
+  std::size_t active = 0;
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    if (devices[i].activated_unix_ns) ++active;
+    const bool watched = !policy.device || *policy.device == devices[i].path;
+    if (i < latest.size() && latest[i] && latest[i]->estimate && watched)
+      att.push_back(att_object(devices[i].path, *latest[i]->estimate, policy.frame, latest[i]->unix_ns,
+                               policy.timing ? std::optional(latest[i]->t_in_ns) : std::nullopt));
+  }
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  return json{{"class", "POLL"},
+              {"time", iso8601_utc(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count())},
+              {"active", active},
+              {"att", std::move(att)}};
 }
 
 }  // namespace imud::daemon

@@ -56,4 +56,9 @@ void att_line(std::string& line, const std::string& device, const fusion::Estima
 void imu_line(std::string& line, const std::string& device, const fusion::ImuSample& sample, std::int64_t unix_ns,
               std::optional<std::int64_t> t_in_ns);
 
+/// The answer to ?POLL;: the time, how many devices are active, and the latest estimate of each
+/// device the client's policy watches (its frame, its timing key). `latest` runs parallel to `devices`.
+nlohmann::ordered_json poll_object(const std::vector<DeviceInfo>& devices,
+                                   const std::vector<std::optional<Report>>& latest, const WatchPolicy& policy);
+
 }  // namespace imud::daemon

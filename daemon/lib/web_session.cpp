@@ -32,8 +32,7 @@ WebSession::WebSession(beast::tcp_stream stream, WebHub& hub, std::string peer)
     : ws_(std::move(stream)),
       hub_(hub),
       peer_(std::move(peer)),
-      next_due_ns_(hub.devices().size(), 0),
-      rate_started_(hub.devices().size(), false) {
+      decimator_(hub.devices().size()) {
   boost::system::error_code ec;
   beast::get_lowest_layer(ws_).socket().set_option(boost::asio::socket_base::send_buffer_size(kSendBufferBytes), ec);
 }
@@ -87,50 +86,22 @@ void WebSession::handle_request(const std::string& text) {
       break;
     case Request::Kind::watch:
       policy_ = apply_watch(policy_, r.watch);
-      std::fill(rate_started_.begin(), rate_started_.end(), false);
+      decimator_.restart();
       send(devices_object(hub_.devices()));
       send(watch_object(policy_));
       break;
-    case Request::Kind::poll: {
-      json att = json::array();
-      std::size_t active = 0;
-      const auto& devices = hub_.devices();
-      const auto& latest = hub_.latest_reports();
-      for (std::size_t i = 0; i < devices.size(); ++i) {
-        if (devices[i].activated_unix_ns) ++active;
-        if (latest[i] && latest[i]->estimate && wants_device(devices[i].path))
-          att.push_back(att_object(devices[i].path, *latest[i]->estimate, policy_.frame, latest[i]->unix_ns,
-                                   policy_.timing ? std::optional(latest[i]->t_in_ns) : std::nullopt));
-      }
-      const auto now = std::chrono::system_clock::now().time_since_epoch();
-      send(json{{"class", "POLL"},
-                {"time", iso8601_utc(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count())},
-                {"active", active},
-                {"att", std::move(att)}});
+    case Request::Kind::poll:
+      send(poll_object(hub_.devices(), hub_.latest_reports(), policy_));
       break;
-    }
   }
 }
 
 bool WebSession::wants_device(const std::string& path) const { return !policy_.device || *policy_.device == path; }
 
-bool WebSession::due(std::size_t device, std::int64_t t) {
-  if (policy_.rate_hz <= 0 || device >= next_due_ns_.size()) return true;
-  const auto interval_ns = static_cast<std::int64_t>(std::llround(1e9 / policy_.rate_hz));
-  if (!rate_started_[device] || t < next_due_ns_[device] - interval_ns) {
-    rate_started_[device] = true;
-    next_due_ns_[device] = t;
-  }
-  if (t < next_due_ns_[device]) return false;
-  next_due_ns_[device] += interval_ns;
-  if (next_due_ns_[device] <= t) next_due_ns_[device] = t + interval_ns;  // fell behind: restart
-  return true;
-}
-
 void WebSession::offer(std::size_t device, const std::string& path, const Report& report) {
   if (closed_ || !policy_.streaming() || !wants_device(path)) return;
   if (!report.estimate && !policy_.imu) return;
-  if (!due(device, report.sample.timestamp_ns)) return;
+  if (!decimator_.due(device, report.sample.timestamp_ns, policy_.rate_hz)) return;
   const auto t_in = policy_.timing ? std::optional(report.t_in_ns) : std::nullopt;
   if (policy_.imu) {
     imu_line(line_, path, report.sample, report.unix_ns, t_in);

@@ -9,6 +9,7 @@
 
 #include "gpsd_protocol.hpp"
 #include "report.hpp"
+#include "report_decimator.hpp"
 
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
@@ -49,8 +50,6 @@ class WebSession : public std::enable_shared_from_this<WebSession> {
   void enqueue(std::string message, bool report);
   void write_front();
   bool wants_device(const std::string& path) const;
-  /// The rate limit in sample time, as the TCP clients have it: the average rate is the one asked for.
-  bool due(std::size_t device, std::int64_t t_ns);
 
   boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
   WebHub& hub_;
@@ -58,8 +57,7 @@ class WebSession : public std::enable_shared_from_this<WebSession> {
   boost::beast::flat_buffer read_buffer_;
   RequestSplitter splitter_;
   WatchPolicy policy_;
-  std::vector<std::int64_t> next_due_ns_;
-  std::vector<bool> rate_started_;
+  ReportDecimator decimator_;
   std::string pending_;  // lines collected by offer() for the next message
   std::string line_;     // reused by the line formatters
   struct Outgoing {
