@@ -14,7 +14,7 @@ namespace {
 
 void setup_logging(const std::string& level) {
   auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-  for (const char* name : {"daemon", "client", "device", "web"}) {
+  for (const char* name : {"daemon", "client", "device", "web", "serial", "hid", "replay"}) {
     auto logger = std::make_shared<spdlog::logger>(name, sink);
     spdlog::register_logger(logger);
   }
