@@ -1,18 +1,12 @@
 #include "config.hpp"
+#include "config_error_of.hpp"
 
 #include <gtest/gtest.h>
 
 namespace imud::daemon {
 namespace {
 
-std::string error_of(const std::string& text) {
-  try {
-    parse_config(text, "imud.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string error_of(const std::string& text) { return test::config_error_of(text); }
 
 TEST(Config, FullExampleParses) {
   const auto c = parse_config(R"(

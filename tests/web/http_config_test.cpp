@@ -1,19 +1,13 @@
 // The [http] section of the configuration file.
 #include "config.hpp"
+#include "../daemon/config_error_of.hpp"
 
 #include <gtest/gtest.h>
 
 namespace imud::daemon {
 namespace {
 
-std::string error_of(const std::string& text) {
-  try {
-    parse_config(text, "imud.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string error_of(const std::string& text) { return test::config_error_of(text); }
 
 TEST(HttpConfig, OffUnlessAskedFor) { EXPECT_FALSE(parse_config("", "imud.toml").http); }
 
