@@ -45,7 +45,10 @@ std::shared_ptr<const std::string> ReportLines::imu(bool timing) {
 }
 
 ClientSession::ClientSession(Server& server, asio::ip::tcp::socket socket, std::size_t device_count)
-    : server_(server), socket_(std::move(socket)), decimator_(device_count) {
+    : server_(server),
+      socket_(std::move(socket)),
+      splitter_(server.options().max_request_bytes),
+      decimator_(device_count) {
   std::error_code ec;
   const auto remote = socket_.remote_endpoint(ec);
   peer_ = ec ? std::string("?") : remote.address().to_string() + ":" + std::to_string(remote.port());
@@ -60,7 +63,7 @@ void ClientSession::read() {
   socket_.async_read_some(asio::buffer(read_buffer_), [self = shared_from_this()](std::error_code ec, std::size_t n) {
     if (self->closed_) return;
     if (ec) {
-      self->server_.session_closed(self, false);
+      self->server_.session_closed(self, CloseReason::peer);
       return;
     }
     self->splitter_.feed(std::string_view(self->read_buffer_.data(), n));
@@ -73,11 +76,24 @@ void ClientSession::read() {
 }
 
 void ClientSession::handle_request(const std::string& text) {
-  const Request r = parse_request(text);
+  const Request r = parse_request(text, server_.options().max_request_bytes);
   client_log()->debug("{}: request {}", peer_, text.substr(0, kMaxRequestLength));
+  if (r.kind == Request::Kind::error) {
+    server_.bad_request(*this, r.error);
+    if (++bad_requests_in_a_row_ >= server_.options().max_bad_requests) {
+      send(error_object("too many bad requests in a row; closing"));
+      server_.session_closed(shared_from_this(), CloseReason::bad_requests);
+      return;
+    }
+  } else {
+    bad_requests_in_a_row_ = 0;
+  }
   switch (r.kind) {
     case Request::Kind::error:
       send(error_object(r.error));
+      break;
+    case Request::Kind::stats:
+      send(stats_object(server_.stats()));
       break;
     case Request::Kind::version:
       send(version_object());
@@ -132,7 +148,7 @@ bool ClientSession::enqueue(std::shared_ptr<const std::string> line) {
   if (closed_) return false;
   if (!line) return true;
   if (queue_.size() >= server_.queue_limit()) {
-    server_.session_closed(shared_from_this(), true);
+    server_.session_closed(shared_from_this(), CloseReason::slow);
     return false;
   }
   queue_.push_back(std::move(line));
@@ -147,7 +163,7 @@ void ClientSession::write_queued() {
   asio::async_write(socket_, write_buffers_, [self = shared_from_this()](std::error_code ec, std::size_t) {
     if (self->closed_) return;
     if (ec) {
-      self->server_.session_closed(self, false);
+      self->server_.session_closed(self, CloseReason::peer);
       return;
     }
     self->queue_.erase(self->queue_.begin(), self->queue_.begin() + static_cast<std::ptrdiff_t>(self->in_flight_));

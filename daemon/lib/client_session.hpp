@@ -67,6 +67,7 @@ class ClientSession : public std::enable_shared_from_this<ClientSession> {
   std::deque<std::shared_ptr<const std::string>> queue_;
   std::vector<asio::const_buffer> write_buffers_;
   std::size_t in_flight_ = 0;
+  int bad_requests_in_a_row_ = 0;
   bool writing_ = false;
   bool closed_ = false;
 };

@@ -158,13 +158,15 @@ class Reader {
   }
 
   HttpOptions http(const toml::table& t) const {
-    check_keys(t, "http.", {"listen", "root", "modules", "queue_limit"});
+    check_keys(t, "http.", {"listen", "root", "modules", "queue_limit", "max_browsers"});
     HttpOptions h;
     if (const auto* l = t.get("listen")) h.listen = listen(*l, "http.listen");
     if (const auto* r = t.get("root")) h.web_root = string(*r, "http.root");
     if (const auto* m = t.get("modules")) h.modules_root = string(*m, "http.modules");
     if (const auto* q = t.get("queue_limit"))
       h.queue_limit = static_cast<std::size_t>(integer(*q, "http.queue_limit", 1, 1 << 20));
+    if (const auto* m = t.get("max_browsers"))
+      h.max_browsers = static_cast<std::size_t>(integer(*m, "http.max_browsers", 1, 1 << 12));
     return h;
   }
 
@@ -195,11 +197,16 @@ class Reader {
       }
       if (k == "clients") {
         const auto& cl = table(n, key);
-        check_keys(cl, "clients.", {"queue_limit", "send_buffer_bytes"});
+        check_keys(cl, "clients.", {"queue_limit", "send_buffer_bytes", "max", "max_request_bytes", "max_bad_requests"});
         if (const auto* q = cl.get("queue_limit"))
           c.server.client_queue_limit = static_cast<std::size_t>(integer(*q, "clients.queue_limit", 1, 1 << 24));
         if (const auto* s = cl.get("send_buffer_bytes"))
           c.server.client_send_buffer_bytes = static_cast<int>(integer(*s, "clients.send_buffer_bytes", 0, 1 << 28));
+        if (const auto* m = cl.get("max")) c.server.max_clients = static_cast<std::size_t>(integer(*m, "clients.max", 1, 1 << 16));
+        if (const auto* r = cl.get("max_request_bytes"))
+          c.server.max_request_bytes = static_cast<std::size_t>(integer(*r, "clients.max_request_bytes", 64, 1 << 20));
+        if (const auto* b = cl.get("max_bad_requests"))
+          c.server.max_bad_requests = static_cast<int>(integer(*b, "clients.max_bad_requests", 1, 1 << 20));
       }
       if (k == "http") c.http = http(table(n, key));
       if (k == "device") {

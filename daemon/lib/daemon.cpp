@@ -187,8 +187,11 @@ int run_daemon(const DaemonConfig& given) {
     for (auto& r : recorders) r->close();
     flush_timer.cancel();
     const auto& s = server->stats();
-    daemon_log()->info("clients: {} accepted, {} dropped for not reading, {} disconnected", s.clients_accepted,
-                       s.clients_dropped_slow, s.clients_disconnected);
+    daemon_log()->info(
+        "clients: {} accepted, {} dropped for not reading, {} disconnected, {} refused (too many), {} dropped for "
+        "bad requests, {} bad requests",
+        s.clients_accepted, s.clients_dropped_slow, s.clients_disconnected, s.clients_refused, s.clients_dropped_bad,
+        s.requests_bad);
     server->stop();
     if (web) web->stop();
     io.stop();

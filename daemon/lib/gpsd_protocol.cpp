@@ -89,9 +89,9 @@ Request parse_watch_body(std::string_view body) {
 
 }  // namespace
 
-Request parse_request(std::string_view text) {
+Request parse_request(std::string_view text, std::size_t max_request_bytes) {
   while (!text.empty() && (text.back() == ';' || text.back() == ' ' || text.back() == '\r')) text.remove_suffix(1);
-  if (text == kTooLongRequest) return error_request("request too long (at most " + std::to_string(kMaxRequestLength) + " characters)");
+  if (text == kTooLongRequest) return error_request("request too long (at most " + std::to_string(max_request_bytes) + " characters)");
   if (text.empty() || text.front() != '?') return error_request("unrecognized request (requests start with '?')");
   text.remove_prefix(1);
   const auto eq = text.find('=');
@@ -105,6 +105,8 @@ Request parse_request(std::string_view text) {
     r.kind = Request::Kind::poll;
   else if (name == "VERSION")
     r.kind = Request::Kind::version;
+  else if (name == "STATS")
+    r.kind = Request::Kind::stats;
   else
     return error_request("unrecognized request '" + std::string(name.substr(0, 32)) + "'");
   if (eq != std::string_view::npos) return error_request(std::string(name) + " takes no arguments");
@@ -153,11 +155,11 @@ std::optional<std::string> RequestSplitter::next() {
     if (end_here) {
       std::string request = buffer_.substr(0, keep_char ? i + 1 : i);
       buffer_.erase(0, i + 1);
-      if (request.size() > kMaxRequestLength) return std::string(kTooLongRequest);
+      if (request.size() > max_request_bytes_) return std::string(kTooLongRequest);
       return request;
     }
   }
-  if (buffer_.size() > kMaxRequestLength) {
+  if (buffer_.size() > max_request_bytes_) {
     buffer_.clear();
     discarding_ = true;
     return std::string(kTooLongRequest);

@@ -42,7 +42,7 @@ struct WatchChange {
 WatchPolicy apply_watch(WatchPolicy policy, const WatchChange& change);
 
 struct Request {
-  enum class Kind { watch, devices, poll, version, error };
+  enum class Kind { watch, devices, poll, version, stats, error };
   Kind kind = Kind::error;
   WatchChange watch;  // for watch
   std::string error;  // for error: the message to send back
@@ -53,20 +53,23 @@ struct Request {
 inline constexpr std::size_t kMaxRequestLength = 256;
 
 /// Parses one request, e.g. `?WATCH={"enable":true}` (terminator already removed). Never throws.
-Request parse_request(std::string_view text);
+/// `max_request_bytes` only words the error for an over-long request (RequestSplitter enforces it).
+Request parse_request(std::string_view text, std::size_t max_request_bytes = kMaxRequestLength);
 
 /// Cuts a client's byte stream into requests. A request ends at a newline, or at the ';' that ends
 /// `?NAME;` or follows `?NAME={...}` (gpsd's clients send no newline). CR and blanks between
 /// requests are skipped.
 class RequestSplitter {
  public:
+  explicit RequestSplitter(std::size_t max_request_bytes = kMaxRequestLength) : max_request_bytes_(max_request_bytes) {}
   void feed(std::string_view bytes);
   /// Next complete request, without terminator; nullopt when more bytes are needed. A request that
-  /// grows past kMaxRequestLength comes out as the text "\x01too long" and is discarded up to the
+  /// grows past the limit comes out as the text "\x01too long" and is discarded up to the
   /// next newline (parse_request turns it into an ERROR).
   std::optional<std::string> next();
 
  private:
+  std::size_t max_request_bytes_;
   std::string buffer_;
   bool discarding_ = false;
 };

@@ -21,6 +21,9 @@ struct HttpOptions {
   /// Messages queued per browser (one per device batch); when full, the oldest report message is
   /// dropped and counted. 64 is about half a second of a 60 Hz page watching two devices.
   std::size_t queue_limit = 64;
+  /// Live displays (WebSockets) at once; one more is answered 503. A display is a human watching:
+  /// dozens at once means something else is connecting.
+  std::size_t max_browsers = 32;
 };
 
 /// The directories compiled in as defaults (the source tree), used where the options leave them empty.

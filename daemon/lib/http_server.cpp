@@ -46,7 +46,7 @@ struct HttpServer::Impl {
       : options(std::move(o)),
         roots{options.web_root.empty() ? default_web_root() : options.web_root,
               options.modules_root.empty() ? default_modules_root() : options.modules_root},
-        hub(std::move(devices), options.queue_limit) {}
+        hub(std::move(devices), options.queue_limit, options.max_browsers) {}
 
   void accept() {
     acceptor.async_accept([this](boost::system::error_code ec, tcp::socket socket) {

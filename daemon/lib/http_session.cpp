@@ -68,6 +68,12 @@ void HttpSession::handle(Request request) {
       reply_text(request, http::status::bad_request, "/ws is a WebSocket\n", request.keep_alive());
       return;
     }
+    if (hub_.sessions() >= hub_.max_sessions()) {
+      web_log()->warn("{}: live display refused: {} already open", peer_, hub_.max_sessions());
+      reply_text(request, http::status::service_unavailable,
+                 "too many live displays open (at most " + std::to_string(hub_.max_sessions()) + ")\n", false);
+      return;
+    }
     auto session = std::make_shared<WebSession>(std::move(stream_), hub_, peer_);
     session->start(std::move(request));
     return;

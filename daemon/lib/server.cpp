@@ -13,7 +13,25 @@ std::shared_ptr<spdlog::logger> daemon_log() {
   static auto l = spdlog::get("daemon") ? spdlog::get("daemon") : spdlog::default_logger();
   return l;
 }
+
+/// " (N similar lines not logged)" when the budget held some back since its last line.
+std::string not_logged(LogBudget& budget) {
+  const auto n = budget.take_suppressed();
+  return n == 0 ? std::string() : " (" + std::to_string(n) + " similar lines not logged)";
+}
 }  // namespace
+
+nlohmann::ordered_json stats_object(const ServerStats& s) {
+  return nlohmann::ordered_json{{"class", "STATS"},
+                                {"clients", s.clients_now},
+                                {"clients_accepted", s.clients_accepted},
+                                {"clients_refused", s.clients_refused},
+                                {"clients_dropped_slow", s.clients_dropped_slow},
+                                {"clients_dropped_bad", s.clients_dropped_bad},
+                                {"clients_disconnected", s.clients_disconnected},
+                                {"requests_bad", s.requests_bad},
+                                {"reports_in", s.reports_in}};
+}
 
 Server::Server(asio::io_context& io, ServerOptions options, std::vector<DeviceInfo> devices)
     : io_(io), options_(std::move(options)), devices_(std::move(devices)), latest_(devices_.size()) {
@@ -51,7 +69,9 @@ std::vector<asio::ip::tcp::endpoint> Server::local_endpoints() const {
 void Server::accept(std::size_t index) {
   acceptors_[index]->async_accept([this, index](std::error_code ec, asio::ip::tcp::socket socket) {
     if (stopped_) return;
-    if (!ec) {
+    if (!ec && sessions_.size() >= options_.max_clients) {
+      refuse(socket);
+    } else if (!ec) {
       std::error_code opt_ec;
       socket.set_option(asio::ip::tcp::no_delay(true), opt_ec);
       if (options_.client_send_buffer_bytes > 0)
@@ -60,13 +80,29 @@ void Server::accept(std::size_t index) {
       sessions_.insert(session);
       ++stats_.clients_accepted;
       stats_.clients_now = sessions_.size();
-      daemon_log()->info("client {} connected ({} now)", session->peer(), sessions_.size());
+      if (connection_log_.allow())
+        daemon_log()->info("client {} connected ({} now){}", session->peer(), sessions_.size(), not_logged(connection_log_));
       session->start();
     } else if (ec != asio::error::operation_aborted) {
       daemon_log()->warn("accept failed: {}", ec.message());
     }
     accept(index);
   });
+}
+
+void Server::refuse(asio::ip::tcp::socket& socket) {
+  ++stats_.clients_refused;
+  // One short line into an empty send buffer: written at once or not at all, never waited for.
+  const std::string line =
+      to_line(error_object("too many clients (at most " + std::to_string(options_.max_clients) + "); try again later"));
+  std::error_code ec;
+  socket.non_blocking(true, ec);
+  socket.write_some(asio::buffer(line), ec);
+  socket.shutdown(asio::ip::tcp::socket::shutdown_both, ec);
+  socket.close(ec);
+  if (drop_log_.allow())
+    daemon_log()->warn("client refused: {} clients already ({} refused so far){}", options_.max_clients,
+                       stats_.clients_refused, not_logged(drop_log_));
 }
 
 void Server::publish(std::size_t device, const ReportBatch& batch) {
@@ -105,19 +141,38 @@ void Server::set_device(std::size_t device, DeviceInfo info) {
   for (const auto& s : sessions) s->announce_device(devices_[device]);
 }
 
-void Server::session_closed(const std::shared_ptr<ClientSession>& session, bool slow) {
+void Server::session_closed(const std::shared_ptr<ClientSession>& session, CloseReason reason) {
   if (sessions_.erase(session) == 0) return;
   session->close();
   stats_.clients_now = sessions_.size();
   update_backlog();
-  if (slow) {
-    ++stats_.clients_dropped_slow;
-    daemon_log()->warn("client {} dropped: not reading, {} lines queued ({} dropped so far)", session->peer(),
-                options_.client_queue_limit, stats_.clients_dropped_slow);
-  } else {
-    ++stats_.clients_disconnected;
-    daemon_log()->info("client {} disconnected ({} now)", session->peer(), sessions_.size());
+  switch (reason) {
+    case CloseReason::slow:
+      ++stats_.clients_dropped_slow;
+      if (drop_log_.allow())
+        daemon_log()->warn("client {} dropped: not reading, {} lines queued ({} dropped so far){}", session->peer(),
+                           options_.client_queue_limit, stats_.clients_dropped_slow, not_logged(drop_log_));
+      break;
+    case CloseReason::bad_requests:
+      ++stats_.clients_dropped_bad;
+      if (drop_log_.allow())
+        daemon_log()->warn("client {} dropped: {} bad requests in a row ({} dropped so far){}", session->peer(),
+                           options_.max_bad_requests, stats_.clients_dropped_bad, not_logged(drop_log_));
+      break;
+    case CloseReason::peer:
+      ++stats_.clients_disconnected;
+      if (connection_log_.allow())
+        daemon_log()->info("client {} disconnected ({} now){}", session->peer(), sessions_.size(),
+                           not_logged(connection_log_));
+      break;
   }
+}
+
+void Server::bad_request(const ClientSession& session, const std::string& error) {
+  ++stats_.requests_bad;
+  if (request_log_.allow())
+    daemon_log()->warn("client {}: bad request: {} ({} so far){}", session.peer(), error, stats_.requests_bad,
+                       not_logged(request_log_));
 }
 
 void Server::stop() {

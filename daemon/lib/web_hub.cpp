@@ -6,11 +6,12 @@
 
 namespace imud::daemon {
 
-WebHub::WebHub(std::vector<DeviceInfo> devices, std::size_t queue_limit)
+WebHub::WebHub(std::vector<DeviceInfo> devices, std::size_t queue_limit, std::size_t max_sessions)
     : devices_(std::move(devices)),
       latest_(devices_.size()),
       samples_since_tick_(devices_.size(), 0),
-      queue_limit_(queue_limit) {}
+      queue_limit_(queue_limit),
+      max_sessions_(max_sessions) {}
 
 void WebHub::publish(std::size_t device, const ReportBatch& batch) {
   if (device >= devices_.size() || batch.empty()) return;

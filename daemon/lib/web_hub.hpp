@@ -18,7 +18,7 @@ class WebSession;
 
 class WebHub {
  public:
-  WebHub(std::vector<DeviceInfo> devices, std::size_t queue_limit);
+  WebHub(std::vector<DeviceInfo> devices, std::size_t queue_limit, std::size_t max_sessions = 32);
 
   /// One batch of a device's reports, to every watching browser (one WebSocket message each).
   void publish(std::size_t device, const ReportBatch& batch);
@@ -34,6 +34,7 @@ class WebHub {
   const std::vector<std::optional<Report>>& latest_reports() const { return latest_; }
   std::size_t queue_limit() const { return queue_limit_; }
   std::size_t sessions() const { return sessions_.size(); }
+  std::size_t max_sessions() const { return max_sessions_; }
 
  private:
   std::vector<DeviceInfo> devices_;
@@ -42,6 +43,7 @@ class WebHub {
   std::vector<std::uint64_t> samples_since_tick_;
   std::chrono::steady_clock::time_point last_tick_ = std::chrono::steady_clock::now();
   std::size_t queue_limit_;
+  std::size_t max_sessions_;
 };
 
 }  // namespace imud::daemon

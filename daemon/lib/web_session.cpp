@@ -93,6 +93,9 @@ void WebSession::handle_request(const std::string& text) {
     case Request::Kind::poll:
       send(poll_object(hub_.devices(), hub_.latest_reports(), policy_));
       break;
+    case Request::Kind::stats:
+      send(error_object("STATS is answered on the client port (TCP), not here"));
+      break;
   }
 }
 

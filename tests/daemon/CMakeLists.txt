@@ -4,5 +4,6 @@ imud_add_test_suite(imud_daemon_tests
   config_test.cpp
   server_test.cpp
   session_timeline_test.cpp
+  log_budget_test.cpp
 )
 target_link_libraries(imud_daemon_tests PRIVATE imud_daemon_core)

@@ -84,6 +84,21 @@ TEST(Config, SemanticErrorsNameFileLineAndKey) {
             std::string::npos);
 }
 
+TEST(Config, ClientLimitsAreReadAndChecked) {
+  const DaemonConfig c = parse_config(
+      "[clients]\nmax = 3\nmax_request_bytes = 100\nmax_bad_requests = 2\n[http]\nmax_browsers = 5\n", "imud.toml");
+  EXPECT_EQ(c.server.max_clients, 3u);
+  EXPECT_EQ(c.server.max_request_bytes, 100u);
+  EXPECT_EQ(c.server.max_bad_requests, 2);
+  ASSERT_TRUE(c.http);
+  EXPECT_EQ(c.http->max_browsers, 5u);
+  EXPECT_NE(error_of("[clients]\nmax = 0\n").find("imud.toml:2:7: clients.max: must be in 1.."), std::string::npos);
+  EXPECT_NE(error_of("[clients]\nmax_request_bytes = 8\n").find("clients.max_request_bytes: must be in 64.."),
+            std::string::npos);
+  EXPECT_NE(error_of("[http]\nmax_browsers = \"many\"\n").find("http.max_browsers: expected an integer"),
+            std::string::npos);
+}
+
 TEST(Config, MissingFileSaysSo) {
   try {
     load_config_file("/nonexistent/imud.toml");

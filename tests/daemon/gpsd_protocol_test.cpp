@@ -43,6 +43,22 @@ TEST(RequestSplitter, OverlongRequestIsReportedAndDiscardedToNewline) {
   EXPECT_EQ(parse_request(std::string(kTooLongRequest)).kind, Request::Kind::error);
 }
 
+TEST(RequestSplitter, ConfiguredLimitIsTheOneEnforcedAndReported) {
+  RequestSplitter s(80);
+  const std::string fits = "?WATCH={\"device\":\"" + std::string(60, 'd') + "\"}";  // 80 characters
+  ASSERT_EQ(fits.size(), 80u);
+  s.feed(fits + "\n");
+  EXPECT_EQ(s.next(), fits);
+  s.feed("?WATCH={\"device\":\"" + std::string(61, 'd') + "\"}\n");  // 81: one too many
+  EXPECT_EQ(s.next(), std::string(kTooLongRequest));
+  EXPECT_EQ(parse_request(std::string(kTooLongRequest), 80).error, "request too long (at most 80 characters)");
+}
+
+TEST(ParseRequest, StatsIsImudsOwnRequest) {
+  EXPECT_EQ(parse_request("?STATS;").kind, Request::Kind::stats);
+  EXPECT_EQ(parse_request("?STATS={}").kind, Request::Kind::error);
+}
+
 TEST(ParseRequest, SimpleCommands) {
   EXPECT_EQ(parse_request("?POLL").kind, Request::Kind::poll);
   EXPECT_EQ(parse_request("?POLL;").kind, Request::Kind::poll);

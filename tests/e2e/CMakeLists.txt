@@ -6,6 +6,7 @@ imud_add_test_suite(imud_e2e_tests
   lifecycle_e2e_test.cpp
   imuctl_e2e_test.cpp
   serial_e2e_test.cpp
+  hostile_clients_e2e_test.cpp
 )
 # The line client (real POSIX sockets) comes from the daemon library; the daemon itself is the binary.
 target_link_libraries(imud_e2e_tests PRIVATE imud_daemon_core imud::formats)

@@ -58,6 +58,28 @@ std::vector<std::string> data_lines(const std::string& path) {
   return out;
 }
 
+Running::Running(const std::string& tag, std::vector<std::string> args, std::string config) : dir(tag) {
+  write_motion_csv(dir.file("motion.csv"), 2000, 1000.0);
+  auto expand = [this](std::string& a) {
+    for (auto at = a.find("@DIR@"); at != std::string::npos; at = a.find("@DIR@")) a.replace(at, 5, dir.path().string());
+  };
+  for (auto& a : args) expand(a);
+  if (!config.empty()) {
+    expand(config);
+    write_text(dir.file("imud.toml"), config);
+  }
+  args.insert(args.end(), {"--listen", "127.0.0.1:0"});
+  imud = std::make_unique<ImudProcess>(args, dir.file("imud.log"));
+  port = imud->wait_for_port();
+}
+
+Running::~Running() {
+  if (imud) {
+    imud->signal(SIGTERM);
+    imud->wait_exit();
+  }
+}
+
 std::string imud_binary() { return (fs::path(IMUD_BINARY_DIR) / "daemon" / "imud").string(); }
 std::string imuctl_binary() { return (fs::path(IMUD_BINARY_DIR) / "daemon" / "imuctl").string(); }
 

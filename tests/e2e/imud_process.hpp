@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,10 +53,24 @@ class ImudProcess {
   void signal(int sig);
   /// Waits for the process to exit; returns its exit code, or nullopt on timeout or a signal death.
   std::optional<int> wait_exit(std::chrono::milliseconds timeout = 60s);
+  int pid() const { return pid_; }
 
  private:
   int pid_ = -1;
   std::string log_path_;
+};
+
+/// imud replaying a looping 1 kHz file (at `speed`), listening on a free loopback port; stopped
+/// with SIGTERM at the end.
+struct Running {
+  ScratchDir dir;
+  std::unique_ptr<ImudProcess> imud;
+  std::uint16_t port = 0;
+
+  /// "@DIR@" in `args` and `config` becomes the scratch directory; a non-empty `config` is
+  /// written to @DIR@/imud.toml first.
+  Running(const std::string& tag, std::vector<std::string> args, std::string config = {});
+  ~Running();
 };
 
 std::string imud_binary();

@@ -13,37 +13,6 @@
 namespace imud::e2e {
 namespace {
 
-/// imud replaying a looping 1 kHz file (at `speed`), listening on a free loopback port.
-struct Running {
-  ScratchDir dir;
-  std::unique_ptr<ImudProcess> imud;
-  std::uint16_t port = 0;
-
-  /// "@DIR@" in `args` and `config` becomes the scratch directory; a non-empty `config` is
-  /// written to @DIR@/imud.toml first.
-  Running(const std::string& tag, std::vector<std::string> args, std::string config = {}) : dir(tag) {
-    write_motion_csv(dir.file("motion.csv"), 2000, 1000.0);
-    auto expand = [this](std::string& a) {
-      for (auto at = a.find("@DIR@"); at != std::string::npos; at = a.find("@DIR@"))
-        a.replace(at, 5, dir.path().string());
-    };
-    for (auto& a : args) expand(a);
-    if (!config.empty()) {
-      expand(config);
-      write_text(dir.file("imud.toml"), config);
-    }
-    args.insert(args.end(), {"--listen", "127.0.0.1:0"});
-    imud = std::make_unique<ImudProcess>(args, dir.file("imud.log"));
-    port = imud->wait_for_port();
-  }
-  ~Running() {
-    if (imud) {
-      imud->signal(SIGTERM);
-      imud->wait_exit();
-    }
-  }
-};
-
 TEST(ImudE2e, GpsdExchange) {
   Running r("exchange", {"--device", "replay:@DIR@/motion.csv?loop=1"});
   ASSERT_NE(r.port, 0) << r.imud->log();
