@@ -15,6 +15,10 @@ add_library(imud_daemon_core
   lib/http_server.cpp
   lib/web_hub.cpp
   lib/web_session.cpp
+  lib/mqtt_options.cpp
+  lib/mqtt_topics.cpp
+  lib/mqtt_outbox.cpp
+  lib/mqtt_publisher.cpp
 )
 target_include_directories(imud_daemon_core PUBLIC lib)
 # Standalone Asio (Debian libasio-dev) is header-only and has no CMake target.
@@ -28,6 +32,10 @@ imud_target_defaults(imud_daemon_core)
 # loop of its own. The page is served from the source tree unless [http] root/modules say otherwise.
 find_package(Boost 1.74 REQUIRED)
 target_link_libraries(imud_daemon_core PRIVATE Boost::headers)
+# The MQTT publisher: libmosquitto (Debian libmosquitto-dev), only inside mqtt_publisher.cpp; GLOBAL
+# because the MQTT tests subscribe with it too.
+pkg_check_modules(libmosquitto REQUIRED IMPORTED_TARGET GLOBAL libmosquitto)
+target_link_libraries(imud_daemon_core PRIVATE PkgConfig::libmosquitto)
 set_source_files_properties(lib/http_server.cpp PROPERTIES COMPILE_DEFINITIONS
   "IMUD_WEB_ROOT=\"${PROJECT_SOURCE_DIR}/web\";IMUD_NODE_MODULES=\"${PROJECT_SOURCE_DIR}/node_modules\"")
 
@@ -53,3 +61,8 @@ imud_target_defaults(imud)
 # Client-side measurement tool (latency, rates); not installed.
 add_executable(imud_probe tools/imud_probe.cpp)
 imud_target_defaults(imud_probe)
+
+# Subscriber-side measurement of the MQTT output (rate, latency); not installed.
+add_executable(imud_mqtt_probe tools/imud_mqtt_probe.cpp)
+target_link_libraries(imud_mqtt_probe PRIVATE PkgConfig::libmosquitto)
+imud_target_defaults(imud_mqtt_probe)

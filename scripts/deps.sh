@@ -17,6 +17,8 @@ IMUD_DEB_PACKAGES=(
   tmux                 # end-to-end test of imuctl watch's screen
   libboost-dev         # Boost.Beast: the live display's HTTP and WebSocket server
   chromium             # headless browser for the live display's end-to-end test
+  libmosquitto-dev     # MQTT client library: publishing to a broker (--mqtt)
+  mosquitto            # MQTT broker the MQTT tests start on a loopback port of their own
 )
 
 imud_install_deps() {

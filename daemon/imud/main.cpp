@@ -14,7 +14,7 @@ namespace {
 
 void setup_logging(const std::string& level) {
   auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-  for (const char* name : {"daemon", "client", "device", "web", "serial", "hid", "replay"}) {
+  for (const char* name : {"daemon", "client", "device", "web", "serial", "hid", "replay", "mqtt"}) {
     auto logger = std::make_shared<spdlog::logger>(name, sink);
     spdlog::register_logger(logger);
   }
@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   std::string record_dir;
   std::string log_level;
   std::string http;
+  std::string mqtt;
   app.add_option("--config", config_file, "TOML configuration file (flags override it)")->check(CLI::ExistingFile);
   app.add_option("--device", devices,
                  "device URI, repeatable: sim:NAME, sim:FILE.toml, replay:FILE.csv[?speed=N|max][&loop=1] "
@@ -40,6 +41,9 @@ int main(int argc, char** argv) {
   app.add_option("--listen", listen, "HOST:PORT to serve clients on, repeatable (default 127.0.0.1:2948; port 0: any)");
   app.add_option("--http", http,
                  "HOST:PORT to serve the live display on, e.g. 127.0.0.1:8948 (port 0: any; off by default)");
+  app.add_option("--mqtt", mqtt,
+                 "publish to an MQTT broker, mqtt://HOST[:PORT][/PREFIX] (or mqtts://; topics PREFIX/HOSTNAME/DEVICE/att; "
+                 "off by default)");
   app.add_option("--record", record_dir, "record every device into this directory");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -71,6 +75,12 @@ int main(int argc, char** argv) {
       if (!address) throw imud::daemon::ConfigError("--http " + http + ": expected HOST:PORT");
       if (!config.http) config.http.emplace();
       config.http->listen = *address;
+    }
+    if (!mqtt.empty()) {
+      const auto parsed = imud::daemon::parse_mqtt_uri(mqtt);
+      if (!parsed.broker) throw imud::daemon::ConfigError("--mqtt " + mqtt + ": " + parsed.error);
+      if (!config.mqtt) config.mqtt.emplace();
+      config.mqtt->broker = *parsed.broker;
     }
     if (!record_dir.empty()) config.record_dir = record_dir;
     if (!log_level.empty()) config.log_level = log_level;

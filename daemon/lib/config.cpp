@@ -56,6 +56,11 @@ class Reader {
     return i->get();
   }
 
+  bool boolean(const toml::node& node, const std::string& key) const {
+    if (const auto* b = node.as_boolean()) return b->get();
+    fail(node.source(), key, "expected true or false");
+  }
+
   const toml::table& table(const toml::node& node, const std::string& key) const {
     if (const auto* t = node.as_table()) return *t;
     fail(node.source(), key, "expected a table");
@@ -170,8 +175,51 @@ class Reader {
     return h;
   }
 
+  MqttOptions mqtt(const toml::table& t) const {
+    check_keys(t, "mqtt.", {"broker", "hostname", "client_id", "qos", "rate_hz", "imu", "imu_rate_hz", "timing",
+                            "queue_limit", "keepalive_s", "retry_initial_s", "retry_max_s", "username", "password",
+                            "ca_file", "cert_file", "key_file"});
+    MqttOptions m;
+    m.broker.host = "127.0.0.1";  // an [mqtt] table without a broker: the one on this machine
+    for (const auto& [k, n] : t) {
+      const std::string key = "mqtt." + std::string(k.str());
+      if (k == "broker") {
+        const auto parsed = parse_mqtt_uri(string(n, key));
+        if (!parsed.broker) fail(n.source(), key, parsed.error);
+        m.broker = *parsed.broker;
+      }
+      if (k == "hostname") m.hostname = string(n, key);
+      if (k == "client_id") m.client_id = string(n, key);
+      if (k == "qos") m.qos = static_cast<int>(integer(n, key, 0, 2));
+      if (k == "rate_hz") m.att_rate_hz = number(n, key, 0);
+      if (k == "imu") m.imu = boolean(n, key);
+      if (k == "imu_rate_hz") m.imu_rate_hz = number(n, key, 0);
+      if (k == "timing") m.timing = boolean(n, key);
+      if (k == "queue_limit") m.queue_limit = static_cast<std::size_t>(integer(n, key, 1, 1 << 20));
+      if (k == "keepalive_s") m.keepalive_s = static_cast<int>(integer(n, key, 5, 65535));
+      if (k == "retry_initial_s") m.retry_initial_s = number(n, key, 0, false);
+      if (k == "retry_max_s") m.retry_max_s = number(n, key, 0, false);
+      if (k == "username") m.username = string(n, key);
+      if (k == "password") m.password = string(n, key);
+      if (k == "ca_file") m.ca_file = string(n, key);
+      if (k == "cert_file") m.cert_file = string(n, key);
+      if (k == "key_file") m.key_file = string(n, key);
+    }
+    if (m.retry_max_s < m.retry_initial_s) {
+      const char* given = t.get("retry_max_s") ? "retry_max_s" : "retry_initial_s";
+      fail(t.get(given)->source(), std::string("mqtt.") + given, "mqtt.retry_max_s must be >= mqtt.retry_initial_s");
+    }
+    if (m.cert_file.empty() != m.key_file.empty()) {
+      const char* given = m.cert_file.empty() ? "key_file" : "cert_file";
+      fail(t.get(given)->source(), std::string("mqtt.") + given, "a client certificate needs both cert_file and key_file");
+    }
+    if (!m.password.empty() && m.username.empty())
+      fail(t.get("password")->source(), "mqtt.password", "needs mqtt.username");
+    return m;
+  }
+
   DaemonConfig root(const toml::table& t) const {
-    check_keys(t, "", {"log_level", "listen", "record", "clients", "device", "http"});
+    check_keys(t, "", {"log_level", "listen", "record", "clients", "device", "http", "mqtt"});
     DaemonConfig c;
     for (const auto& [k, n] : t) {
       const std::string key(k.str());
@@ -209,6 +257,7 @@ class Reader {
           c.server.max_bad_requests = static_cast<int>(integer(*b, "clients.max_bad_requests", 1, 1 << 20));
       }
       if (k == "http") c.http = http(table(n, key));
+      if (k == "mqtt") c.mqtt = mqtt(table(n, key));
       if (k == "device") {
         const auto* a = n.as_array();
         if (!a) fail(n.source(), key, "expected an array of tables: write [[device]]");

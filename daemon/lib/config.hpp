@@ -5,6 +5,7 @@
 
 #include "http_options.hpp"
 #include "listen_address.hpp"
+#include "mqtt_options.hpp"
 #include "server.hpp"
 
 #include "imud/fusion/tracker.hpp"
@@ -32,6 +33,7 @@ struct DaemonConfig {
   std::optional<std::string> record_dir;
   std::string log_level = "info";
   std::optional<HttpOptions> http;  // the live display; off unless asked for
+  std::optional<MqttOptions> mqtt;  // publishing to an MQTT broker; off unless asked for
 };
 
 class ConfigError : public std::runtime_error {

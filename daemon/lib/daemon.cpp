@@ -2,6 +2,7 @@
 
 #include "device_runner.hpp"
 #include "http_server.hpp"
+#include "mqtt_publisher.hpp"
 #include "recorder.hpp"
 #include "server.hpp"
 
@@ -120,15 +121,29 @@ int run_daemon(const DaemonConfig& given) {
     }
     daemon_log()->info("live display on {}", web->url());
   }
+  // Beside the TCP server and the web hub: its own threads and a bounded queue, so a slow or
+  // absent broker never holds up a reader thread (MqttPublisher).
+  std::unique_ptr<MqttPublisher> mqtt;
+  if (config.mqtt) {
+    try {
+      mqtt = std::make_unique<MqttPublisher>(*config.mqtt, infos);
+    } catch (const std::exception& e) {
+      daemon_log()->error("{}", e.what());
+      return 1;
+    }
+    daemon_log()->info("publishing to {}", mqtt->description());
+  }
 
   std::vector<std::unique_ptr<DeviceRunner>> runners;
   for (std::size_t i = 0; i < sources.size(); ++i) {
     DeviceRecorder* recorder = recorders.empty() ? nullptr : recorders[i].get();
     Server* srv = server.get();
     HttpServer* www = web.get();
+    MqttPublisher* broker = mqtt.get();
     RunnerSinks sinks;
-    sinks.on_device = [&io, srv, www, i](const DeviceInfo& info) {
+    sinks.on_device = [&io, srv, www, broker, i](const DeviceInfo& info) {
       if (www) www->set_device(i, info);
+      if (broker) broker->set_device(i, info);
       asio::post(io, [srv, i, info] { srv->set_device(i, info); });
     };
     auto in_flight = std::make_shared<std::atomic<std::size_t>>(0);  // reports posted, not yet published
@@ -136,11 +151,12 @@ int run_daemon(const DaemonConfig& given) {
       sinks.on_raw = [recorder](std::int64_t receive_ns, std::span<const std::uint8_t> bytes) {
         recorder->write_raw(receive_ns, bytes);
       };
-    sinks.on_reports = [&io, srv, www, i, recorder, in_flight](std::shared_ptr<const ReportBatch> batch) {
+    sinks.on_reports = [&io, srv, www, broker, i, recorder, in_flight](std::shared_ptr<const ReportBatch> batch) {
       if (recorder)
         for (const Report& r : *batch) recorder->write(r.sample, r.estimate);
       // The web server has its own loop and never waits: the TCP clients' loop does not see it.
       if (www) www->publish(i, batch);
+      if (broker) broker->publish(i, batch);  // a push into a bounded queue
       in_flight->fetch_add(batch->size(), std::memory_order_relaxed);
       asio::post(io, [srv, i, in_flight, batch = std::move(batch)] {
         in_flight->fetch_sub(batch->size(), std::memory_order_relaxed);
@@ -194,15 +210,18 @@ int run_daemon(const DaemonConfig& given) {
         s.requests_bad);
     server->stop();
     if (web) web->stop();
+    if (mqtt) mqtt->stop();  // after the runners: their last presence goes out first
     io.stop();
   });
 
   if (web) web->start();
+  if (mqtt) mqtt->start();
   for (auto& r : runners) r->start();
   io.run();
   for (auto& r : runners) r->stop();
   for (auto& r : recorders) r->close();
   if (web) web->stop();
+  if (mqtt) mqtt->stop();
   daemon_log()->info("stopped");
   return 0;
 }

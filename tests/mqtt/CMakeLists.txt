@@ -1,0 +1,13 @@
+# The MQTT publisher: its pure parts, and the real imud binary against a real broker (Debian's
+# mosquitto, started by each test on a loopback port of its own) and a real subscriber (libmosquitto).
+imud_add_test_suite(imud_mqtt_tests
+  ../e2e/imud_process.cpp
+  mosquitto_broker.cpp
+  mqtt_names_test.cpp
+  mqtt_config_test.cpp
+  mqtt_outbox_test.cpp
+  mqtt_e2e_test.cpp
+)
+target_include_directories(imud_mqtt_tests PRIVATE ../e2e)
+target_link_libraries(imud_mqtt_tests PRIVATE imud_daemon_core PkgConfig::libmosquitto)
+add_dependencies(imud_mqtt_tests imud)
