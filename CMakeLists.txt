@@ -10,6 +10,7 @@ option(IMUD_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(IMUD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(IMUD_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(IMUD_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(IMUD_FUZZ "Build the fuzz harnesses as libFuzzer binaries (clang); otherwise they replay their corpora" OFF)
 
 include(cmake/warnings.cmake)
 
@@ -35,6 +36,7 @@ if(IMUD_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+  add_subdirectory(fuzz)
 endif()
 
 if(IMUD_BUILD_BENCH)

@@ -4,6 +4,7 @@
 
 IMUD_DEB_PACKAGES=(
   build-essential cmake ninja-build pkg-config
+  clang-14 libclang-rt-14-dev  # the sanitizer pass and the libFuzzer harnesses (scripts/test, scripts/fuzz)
   libeigen3-dev        # linear algebra, quaternions
   libspdlog-dev        # logging with named loggers
   libcli11-dev         # command-line parsing

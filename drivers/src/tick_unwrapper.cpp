@@ -1,11 +1,21 @@
 #include "imud/drivers/tick_unwrapper.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 namespace imud::drivers {
 
 namespace {
 __extension__ typedef __int128 Int128;  // GCC/Clang; -Wpedantic-clean through __extension__
+
+// Device time saturates at the ends of int64 instead of wrapping to the far past or future (and
+// instead of signed overflow): only a garbage counter gets there, e.g. a 64-bit one that jumps by
+// almost 2^63 ticks, and a frozen time is what the later stages drop.
+std::int64_t saturate(Int128 v) {
+  constexpr auto lo = std::numeric_limits<std::int64_t>::min();
+  constexpr auto hi = std::numeric_limits<std::int64_t>::max();
+  return static_cast<std::int64_t>(v < lo ? lo : (v > hi ? hi : v));
+}
 }  // namespace
 
 TickUnwrapper::TickUnwrapper(unsigned counter_bits, TickPeriod period)
@@ -18,23 +28,22 @@ std::int64_t TickUnwrapper::unwrap_ns(std::uint64_t raw_ticks) {
   const std::uint64_t raw = raw_ticks & mask_;
   if (!started_) {
     started_ = true;
-    total_ticks_ = static_cast<std::int64_t>(raw);  // a 64-bit counter past 2^63 ticks is not a real clock
+    total_ticks_ = saturate(raw);  // a 64-bit counter past 2^63 ticks is not a real clock
   } else {
     // Forward distance modulo 2^bits; more than half the range forward is really a step back.
     const std::uint64_t forward = (raw - last_raw_) & mask_;
     const std::uint64_t half = bits_ >= 64 ? (1ULL << 63) : (1ULL << (bits_ - 1));
     if (forward < half) {
       if (raw < last_raw_) ++wraps_;
-      total_ticks_ += static_cast<std::int64_t>(forward);
+      total_ticks_ = saturate(static_cast<Int128>(total_ticks_) + forward);
     } else {
       const std::uint64_t back = (last_raw_ - raw) & mask_;
-      total_ticks_ -= static_cast<std::int64_t>(back);
+      total_ticks_ = saturate(static_cast<Int128>(total_ticks_) - back);
     }
   }
   last_raw_ = raw;
   // 128-bit product: ticks × num can exceed int64 before the division.
-  const Int128 ns = static_cast<Int128>(total_ticks_) * period_.num_ns / period_.den;
-  return static_cast<std::int64_t>(ns);
+  return saturate(static_cast<Int128>(total_ticks_) * period_.num_ns / period_.den);
 }
 
 }  // namespace imud::drivers

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <stdexcept>
 
 namespace imud::drivers {
@@ -45,6 +46,22 @@ TEST(TickUnwrapper, SixtyFourBitMicroseconds) {
   TickUnwrapper u(64, {1'000, 1});
   EXPECT_EQ(u.unwrap_ns(1'700'000'000'000'000ULL), 1'700'000'000'000'000'000LL);
   EXPECT_EQ(u.unwrap_ns(1'700'000'000'000'001ULL), 1'700'000'000'000'001'000LL);
+}
+
+// Found by fuzz/ximu3: a 64-bit counter starting past 2^63 and then stepping back overflowed int64.
+TEST(TickUnwrapper, GarbageSixtyFourBitCounterSaturatesInsteadOfOverflowing) {
+  constexpr std::int64_t max = std::numeric_limits<std::int64_t>::max();
+  constexpr std::int64_t min = std::numeric_limits<std::int64_t>::min();
+  TickUnwrapper back(64, {1, 1});
+  EXPECT_EQ(back.unwrap_ns(0xFFFF'FFFF'FFE5'7000ULL), max);
+  EXPECT_EQ(back.unwrap_ns(0x8000'0000'0001'A900ULL), max - (0xFFFF'FFFF'FFE5'7000ULL - 0x8000'0000'0001'A900ULL));
+  TickUnwrapper down(64, {1, 1});
+  down.unwrap_ns(0);
+  EXPECT_EQ(down.unwrap_ns(0x8000'0000'0000'0001ULL), min + 1);  // almost 2^63 ticks back
+  EXPECT_EQ(down.unwrap_ns(2), min);                               // and again
+  TickUnwrapper up(64, {1'000, 1});  // µs: past 2^63 ns long before the counter wraps
+  EXPECT_EQ(up.unwrap_ns(0x7FFF'FFFF'FFFF'FFFFULL), max);
+  EXPECT_EQ(up.unwrap_ns(0xFFFF'FFFF'FFFF'FFFEULL), max);
 }
 
 TEST(TickUnwrapper, OnlyTheCounterBitsCount) {

@@ -1,0 +1,102 @@
+// HID report decoders as the device loop runs them: a decoder made for a device (HID Sensor with a
+// fuzzed descriptor, DualShock 4 over USB or Bluetooth, DualSense), started against a device whose
+// feature reports are fuzzed (calibration, reporting state), then fed fuzzed input reports. Every
+// sample must be finite; a broken descriptor may only be refused with an exception.
+//
+// Input: byte 0 picks the device; then records of [u16 little-endian length][bytes]: the report
+// descriptor, the feature report the device answers with, then input reports.
+
+#include "fuzz_util.hpp"
+
+#include "imud/drivers/hid/dualsense.hpp"
+#include "imud/drivers/hid/dualshock4.hpp"
+#include "imud/drivers/hid/report_decoder.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+namespace {
+
+using namespace imud::drivers::hid;
+
+class FuzzedDevice final : public HidDevice {
+ public:
+  FuzzedDevice(HidDeviceInfo info, std::span<const std::uint8_t> feature)
+      : info_(std::move(info)), feature_(feature) {}
+  const HidDeviceInfo& info() const override { return info_; }
+  std::size_t read_input_report(std::span<std::uint8_t>, std::chrono::milliseconds) override { return 0; }
+  std::size_t get_feature_report(std::span<std::uint8_t> buffer) override {
+    if (feature_.empty()) throw imud::drivers::TransportError("no feature report");
+    const std::size_t n = std::min(buffer.size(), feature_.size());
+    std::copy_n(feature_.begin(), n, buffer.begin());
+    return n;
+  }
+  void send_feature_report(std::span<const std::uint8_t> report) override {
+    imud::fuzz::require(!report.empty());
+  }
+
+ private:
+  HidDeviceInfo info_;
+  std::span<const std::uint8_t> feature_;
+};
+
+/// The next [u16 length][bytes] record; what is left when the length runs past the end.
+std::span<const std::uint8_t> next_record(std::span<const std::uint8_t>& in) {
+  if (in.size() < 2) {
+    const auto rest = in;
+    in = {};
+    return rest;
+  }
+  const std::size_t n = std::min<std::size_t>(in[0] | (in[1] << 8), in.size() - 2);
+  const auto record = in.subspan(2, n);
+  in = in.subspan(2 + n);
+  return record;
+}
+
+HidDeviceInfo device_for(std::uint8_t selector) {
+  HidDeviceInfo info;
+  info.bus = HidBus::usb;
+  switch (selector % 4) {
+    case 0: info.vendor_id = 0x1234; info.product_id = 0x5678; break;  // a sensor hub: anything else
+    case 1: info.vendor_id = dualshock4::kSonyVendorId; info.product_id = dualshock4::kProductIds[1]; break;
+    case 2:
+      info.vendor_id = dualshock4::kSonyVendorId;
+      info.product_id = dualshock4::kProductIds[1];
+      info.bus = HidBus::bluetooth;
+      break;
+    default: info.vendor_id = dualsense::kSonyVendorId; info.product_id = dualsense::kProductIds[0]; break;
+  }
+  return info;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  auto in = imud::fuzz::bytes_of(data, size).subspan(1);
+  HidDeviceInfo info = device_for(data[0]);
+  const auto descriptor = next_record(in);
+  info.report_descriptor.assign(descriptor.begin(), descriptor.end());
+  const auto feature = next_record(in);
+
+  const DriverMatch match = match_hid_driver(info);
+  if (!match.driver) return 0;
+  std::unique_ptr<ReportDecoder> decoder;
+  try {
+    decoder = match.driver->make(info);
+  } catch (const std::runtime_error&) {
+    return 0;  // a descriptor the driver cannot use: refused when the device is opened
+  }
+  FuzzedDevice device(info, feature);
+  (void)decoder->start(device);
+  std::int64_t host_ns = 1'000'000;
+  imud::fusion::ImuSample sample;
+  while (!in.empty()) {
+    const auto report = next_record(in);
+    const auto result = decoder->decode(report, host_ns, sample);
+    if (result && *result) imud::fuzz::require(imud::fuzz::sample_is_finite(sample));
+    host_ns += 1'000'000;
+  }
+  return 0;
+}

@@ -1,0 +1,37 @@
+// WitMotion: the whole serial path on the input as a byte stream, and the pure decoder on the input
+// as one frame (any length: only 11-byte frames with a good sum may decode).
+
+#include "serial_stream.hpp"
+
+#include "imud/drivers/witmotion/decoder.hpp"
+
+#include <variant>
+
+namespace {
+
+bool message_is_finite(const imud::drivers::witmotion::Message& message) {
+  using namespace imud::drivers::witmotion;
+  if (const auto* a = std::get_if<Accel>(&message)) return a->accel_m_s2.allFinite();
+  if (const auto* g = std::get_if<Gyro>(&message)) return g->gyro_rad_s.allFinite();
+  if (const auto* m = std::get_if<Mag>(&message)) return !m->mag_uT || m->mag_uT->allFinite();
+  return true;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace imud;
+  const auto bytes = fuzz::bytes_of(data, size);
+  drivers::ProtocolOptions options;
+  // The options that change how counts become SI, picked by the first byte's top bits.
+  if (size > 0 && (data[0] & 0x80) != 0) options.witmotion.mag_uT_per_count = 0.0667;
+  if (size > 0 && (data[0] & 0x40) != 0) options.witmotion.quaternion_order = drivers::witmotion::QuaternionOrder::xyzw;
+  fuzz::run_serial_stream(drivers::Protocol::witmotion, options, bytes);
+
+  const auto message = drivers::witmotion::decode(bytes, options.witmotion);
+  if (message) {
+    fuzz::require(size == drivers::witmotion::kFrameSize);
+    fuzz::require(message_is_finite(*message));
+  }
+  return 0;
+}
