@@ -280,6 +280,7 @@ struct MqttPublisher::Impl {
         if (stop_pub && Clock::now() > stop_pub_deadline) break;
         room_cv.wait_for(lock, std::chrono::milliseconds(100));
         if (!connected && qos == 0) break;
+        log_drops();  // the outbox overflows meanwhile: say so now, not when the broker is back
       }
     }
     if (!connected && qos == 0) {

@@ -74,6 +74,10 @@ void MosquittoBroker::stop() {
   process_.reset();
 }
 
+void MosquittoBroker::signal(int sig) {
+  if (process_) process_->signal(sig);
+}
+
 MqttSubscriber::MqttSubscriber(std::uint16_t port, std::string filter) : filter_(std::move(filter)) {
   mosquitto_lib_init();
   mosq_ = mosquitto_new(nullptr, true, this);

@@ -33,6 +33,8 @@ class MosquittoBroker {
   void start();
   /// SIGTERM, then waits for it to exit.
   void stop();
+  /// SIGSTOP / SIGCONT: a broker that holds its connections but reads nothing.
+  void signal(int sig);
   std::uint16_t port() const { return port_; }
   std::string uri(const std::string& prefix) const { return "mqtt://127.0.0.1:" + std::to_string(port_) + "/" + prefix; }
 

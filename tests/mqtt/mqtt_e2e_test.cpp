@@ -183,6 +183,32 @@ TEST(ImudMqtt, ABrokerRestartIsSurvived) {
   EXPECT_TRUE(client->next_of("ATT", 5s).is_object());
 }
 
+TEST(ImudMqtt, AStalledBrokerCostsDroppedMessagesNotTcpOutput) {
+  e2e::ScratchDir dir("mqtt_stall");
+  MosquittoBroker broker(dir);
+  broker.start();
+  // Raw samples too, at 1 kHz: about 2 MB/s, so the socket buffers fill within seconds.
+  std::string config = imud_config(broker.uri("t"), "imu = true\nqueue_limit = 64\n");
+  for (std::size_t at; (at = config.find("rate=200")) != std::string::npos;) config.replace(at, 8, "rate=1000");
+  Imud imud(dir, config);
+  auto client = watching(imud.port);
+  {
+    MqttSubscriber sub(broker.port(), "t/#");
+    ASSERT_TRUE(sub.wait_for([](const auto& all) { return count_on(all, kTable) > 10; })) << imud.process->log();
+  }
+  broker.signal(SIGSTOP);
+  // While imud's queue overflows, its TCP client keeps getting every estimate in time.
+  const auto give_up = std::chrono::steady_clock::now() + 30s;
+  while (imud.process->log().find("not keeping up") == std::string::npos) {
+    ASSERT_TRUE(client->next_of("ATT", 2s).is_object());
+    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << imud.process->log();
+  }
+  for (int i = 0; i < 500; ++i) ASSERT_TRUE(client->next_of("ATT", 2s).is_object());
+  broker.signal(SIGCONT);
+  MqttSubscriber sub(broker.port(), "t/#");
+  ASSERT_TRUE(sub.wait_for([](const auto& all) { return count_on(all, kTable) > 10; })) << imud.process->log();
+}
+
 TEST(ImudMqtt, NoBrokerAtStartDoesNotStopTheTcpStream) {
   e2e::ScratchDir dir("mqtt_absent");
   MosquittoBroker broker(dir);  // not started yet
