@@ -30,6 +30,7 @@ add_subdirectory(formats)
 add_subdirectory(sim)
 add_subdirectory(drivers)
 add_subdirectory(daemon)
+include(cmake/install.cmake)
 
 if(IMUD_BUILD_TESTS)
   enable_testing()

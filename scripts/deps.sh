@@ -18,6 +18,7 @@ IMUD_DEB_PACKAGES=(
   tmux                 # end-to-end test of imuctl watch's screen
   libboost-dev         # Boost.Beast: the live display's HTTP and WebSocket server
   chromium             # headless browser for the live display's end-to-end test
+  systemd              # systemd-analyze: the service unit's check (tests/packaging)
   libmosquitto-dev     # MQTT client library: publishing to a broker (--mqtt)
   mosquitto            # MQTT broker the MQTT tests start on a loopback port of their own
 )

@@ -119,10 +119,11 @@ int run_fuse(const FuseOptions& o) {
   const fusion::TrackerCounters& c = tracker.counters();
   std::printf("filter %s, integrator %s\n", o.filter.c_str(), o.integrator.c_str());
   std::printf("samples read %llu, estimates written %llu, dropped %llu (nonfinite gyro %llu, "
-              "duplicate time %llu, backward time %llu)\n",
+              "implausible gyro %llu, duplicate time %llu, backward time %llu)\n",
               static_cast<unsigned long long>(c.samples_in), static_cast<unsigned long long>(written),
               static_cast<unsigned long long>(c.dropped()),
               static_cast<unsigned long long>(c.dropped_nonfinite_gyro),
+              static_cast<unsigned long long>(c.dropped_implausible_gyro),
               static_cast<unsigned long long>(c.dropped_duplicate_time),
               static_cast<unsigned long long>(c.dropped_backward_time));
   std::printf("handled: gaps %llu, accel nonfinite %llu, mag nonfinite %llu, saturated "

@@ -185,9 +185,10 @@ bool DeviceRunner::stream() {
           const auto now = std::chrono::steady_clock::now();
           if (now - last_drop_log >= std::chrono::seconds(1)) {  // rate-limited: at most once a second
             device_log()->warn(
-                "{}: {} samples dropped so far (non-finite gyro {}, repeated time {}, time backwards {})",
-                path_, counters.dropped(), counters.dropped_nonfinite_gyro, counters.dropped_duplicate_time,
-                counters.dropped_backward_time);
+                "{}: {} samples dropped so far (non-finite gyro {}, implausible gyro {}, repeated time {}, "
+                "time backwards {})",
+                path_, counters.dropped(), counters.dropped_nonfinite_gyro, counters.dropped_implausible_gyro,
+                counters.dropped_duplicate_time, counters.dropped_backward_time);
             last_drop_log = now;
             dropped_logged = counters.dropped();
           }

@@ -8,6 +8,7 @@ namespace {
 bool saturated(const Eigen::Vector3d& v, const std::optional<double>& range) {
   return range && v.cwiseAbs().maxCoeff() >= *range;
 }
+bool implausible(const Eigen::Vector3d& v, double limit) { return v.cwiseAbs().maxCoeff() > limit; }
 }  // namespace
 
 InputGuard::InputGuard(const InputGuardParams& params)
@@ -17,6 +18,10 @@ GuardVerdict InputGuard::check(const ImuSample& s, TrackerCounters& counters) {
   GuardVerdict v;
   if (!s.gyro_rad_s.allFinite()) {
     ++counters.dropped_nonfinite_gyro;
+    return v;
+  }
+  if (implausible(s.gyro_rad_s, kImplausibleGyroRadS)) {
+    ++counters.dropped_implausible_gyro;
     return v;
   }
   if (last_timestamp_ns_) {
@@ -49,6 +54,8 @@ GuardVerdict InputGuard::check(const ImuSample& s, TrackerCounters& counters) {
   if (s.accel_m_s2) {
     if (!s.accel_m_s2->allFinite()) {
       ++counters.accel_nonfinite;
+    } else if (implausible(*s.accel_m_s2, kImplausibleAccelMS2)) {
+      ++counters.accel_implausible;
     } else if (saturated(*s.accel_m_s2, params_.accel_range_m_s2)) {
       ++counters.accel_saturated;
       v.any_saturated = true;
@@ -59,6 +66,8 @@ GuardVerdict InputGuard::check(const ImuSample& s, TrackerCounters& counters) {
   if (s.mag_uT) {
     if (!s.mag_uT->allFinite()) {
       ++counters.mag_nonfinite;
+    } else if (implausible(*s.mag_uT, kImplausibleMagUT)) {
+      ++counters.mag_implausible;
     } else if (saturated(*s.mag_uT, params_.mag_range_uT)) {
       ++counters.mag_saturated;
       v.any_saturated = true;

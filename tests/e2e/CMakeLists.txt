@@ -7,6 +7,7 @@ imud_add_test_suite(imud_e2e_tests
   imuctl_e2e_test.cpp
   serial_e2e_test.cpp
   hostile_clients_e2e_test.cpp
+  device_faults_e2e_test.cpp
 )
 # The line client (real POSIX sockets) comes from the daemon library; the daemon itself is the binary.
 target_link_libraries(imud_e2e_tests PRIVATE imud_daemon_core imud::formats)

@@ -86,6 +86,28 @@ TEST(TrackerInput, NonFiniteAccelAndMagAreTreatedAsAbsent) {
   EXPECT_EQ(t.counters().mag_nonfinite, 1u);
 }
 
+TEST(TrackerInput, ImplausibleReadingsAreDroppedOrAbsentNotIntegrated) {
+  Tracker t(TrackerConfig{});
+  ASSERT_TRUE(t.update(still(0)).has_value());
+  // A rate of 1e30 rad/s (a corrupt frame with a good checksum) is not motion: dropped.
+  EXPECT_FALSE(t.update(still(kStep, Vec3(0, 1e30, 0))).has_value());
+  EXPECT_FALSE(t.update(still(kStep, Vec3(-2e3, 0, 0))).has_value());
+  EXPECT_EQ(t.counters().dropped_implausible_gyro, 2u);
+  // 4,000 °/s (70 rad/s) is a real sensor's full scale: integrated.
+  ASSERT_TRUE(t.update(still(kStep, Vec3(0, 0, 70.0))).has_value());
+  ImuSample s = still(2 * kStep);
+  s.accel_m_s2 = Vec3(0, 0, 1e12);
+  s.mag_uT = Vec3(-1e9, 0, 0);
+  const auto e = t.update(s);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_TRUE(unit_and_finite(*e));
+  EXPECT_FALSE(e->accel_m_s2.has_value());
+  EXPECT_FALSE(e->mag_uT.has_value());
+  EXPECT_EQ(t.counters().accel_implausible, 1u);
+  EXPECT_EQ(t.counters().mag_implausible, 1u);
+  EXPECT_EQ(t.counters().dropped(), 2u);
+}
+
 TEST(TrackerInput, DuplicateAndBackwardTimestampsAreDropped) {
   TrackerConfig c = gyro_config();
   Tracker t(c);

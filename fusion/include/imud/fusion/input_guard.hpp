@@ -3,7 +3,9 @@
 // after the axis remap; it decides, the tracker counts and flags.
 //
 //   gyro NaN/Inf            sample dropped (no estimate): without a rate nothing can be propagated.
+//   gyro implausible        the same, for a rate beyond any sensor (kImplausibleGyroRadS).
 //   accel or mag NaN/Inf    that reading is treated as absent for this sample; the sample is kept.
+//   accel or mag implausible  the same, beyond any sensor (kImplausibleAccelMS2, kImplausibleMagUT).
 //   timestamp == last       dropped as a duplicate (a repeated packet).
 //   timestamp <  last       dropped as backward (reordered or a clock reset); the last accepted time
 //                           stays the reference, so a burst of old samples cannot rewind the state.
@@ -23,6 +25,14 @@
 #include <optional>
 
 namespace imud::fusion {
+
+// Readings beyond any MEMS sensor by orders of magnitude: a frame that claims more passed its
+// checksum corrupted, or came from a driver bug; it is not motion. Integrating 1e30 rad/s would
+// not even give NaN at once, just a meaningless orientation for as long as the filter takes to
+// recover.
+inline constexpr double kImplausibleGyroRadS = 1e3;    // 57,000 °/s; the fastest parts end at 4,000 °/s
+inline constexpr double kImplausibleAccelMS2 = 1e4;    // 1,000 g; high-g parts end at 400 g
+inline constexpr double kImplausibleMagUT = 1e5;       // 0.1 T; magnetometers saturate at a few mT
 
 struct InputGuardParams {
   /// Steps longer than this are gaps [s]. Default 0.1 s (ten samples at 100 Hz, 40 at 400 Hz);

@@ -12,12 +12,15 @@ struct TrackerCounters {
 
   // Dropped samples (update() returned nullopt).
   std::uint64_t dropped_nonfinite_gyro = 0;   // NaN/Inf in any gyro component
+  std::uint64_t dropped_implausible_gyro = 0; // a gyro component beyond kImplausibleGyroRadS
   std::uint64_t dropped_duplicate_time = 0;   // timestamp equal to the last accepted one
   std::uint64_t dropped_backward_time = 0;    // timestamp before the last accepted one
 
   // Handled, sample kept.
   std::uint64_t accel_nonfinite = 0;      // accelerometer NaN/Inf: treated as absent for this sample
   std::uint64_t mag_nonfinite = 0;        // magnetometer NaN/Inf: treated as absent for this sample
+  std::uint64_t accel_implausible = 0;    // beyond kImplausibleAccelMS2: treated as absent
+  std::uint64_t mag_implausible = 0;      // beyond kImplausibleMagUT: treated as absent
   std::uint64_t gaps = 0;                 // steps longer than the gap threshold: not integrated
   std::uint64_t gyro_saturated = 0;       // integrated as measured, flagged
   std::uint64_t accel_saturated = 0;      // not used for correction, flagged
@@ -27,7 +30,7 @@ struct TrackerCounters {
   std::uint64_t rest_samples = 0;         // samples the rest detector called still
 
   std::uint64_t dropped() const {
-    return dropped_nonfinite_gyro + dropped_duplicate_time + dropped_backward_time;
+    return dropped_nonfinite_gyro + dropped_implausible_gyro + dropped_duplicate_time + dropped_backward_time;
   }
 };
 
