@@ -21,6 +21,7 @@ IMUD_DEB_PACKAGES=(
   systemd              # systemd-analyze: the service unit's check (tests/packaging)
   libmosquitto-dev     # MQTT client library: publishing to a broker (--mqtt)
   mosquitto            # MQTT broker the MQTT tests start on a loopback port of their own
+  openssl              # the MQTT TLS test makes its certificates
 )
 
 imud_install_deps() {

@@ -7,6 +7,7 @@ imud_add_test_suite(imud_mqtt_tests
   mqtt_config_test.cpp
   mqtt_outbox_test.cpp
   mqtt_e2e_test.cpp
+  mqtt_tls_test.cpp
 )
 target_include_directories(imud_mqtt_tests PRIVATE ../e2e)
 target_link_libraries(imud_mqtt_tests PRIVATE imud_daemon_core PkgConfig::libmosquitto)

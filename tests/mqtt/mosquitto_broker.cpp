@@ -50,10 +50,10 @@ bool accepts_connections(std::uint16_t port) {
   return ok;
 }
 
-MosquittoBroker::MosquittoBroker(const e2e::ScratchDir& dir, std::uint16_t port)
+MosquittoBroker::MosquittoBroker(const e2e::ScratchDir& dir, std::uint16_t port, const std::string& more_listeners)
     : port_(port ? port : free_loopback_port()), conf_(dir.file("mosquitto.conf")), log_(dir.file("mosquitto")) {
-  e2e::write_text(conf_, "listener " + std::to_string(port_) +
-                             " 127.0.0.1\nallow_anonymous true\npersistence false\nlog_dest stderr\n");
+  e2e::write_text(conf_, "per_listener_settings true\npersistence false\nlog_dest stderr\nlistener " +
+                             std::to_string(port_) + " 127.0.0.1\nallow_anonymous true\n" + more_listeners);
 }
 
 MosquittoBroker::~MosquittoBroker() = default;  // the process helper kills it

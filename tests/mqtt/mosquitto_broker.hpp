@@ -26,8 +26,9 @@ bool accepts_connections(std::uint16_t port);
 
 class MosquittoBroker {
  public:
-  /// Writes DIR/mosquitto.conf for 127.0.0.1:port (port 0: a free one); start() runs it.
-  MosquittoBroker(const e2e::ScratchDir& dir, std::uint16_t port = 0);
+  /// Writes DIR/mosquitto.conf for an anonymous listener on 127.0.0.1:port (port 0: a free one),
+  /// then `more_listeners` (settings are per listener); start() runs it.
+  explicit MosquittoBroker(const e2e::ScratchDir& dir, std::uint16_t port = 0, const std::string& more_listeners = {});
   ~MosquittoBroker();
   /// Starts mosquitto and waits until it accepts connections (fails the test after 10 s).
   void start();
