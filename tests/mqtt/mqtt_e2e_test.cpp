@@ -53,15 +53,32 @@ const std::string kTable = "t/testhost/table/att";
 const std::string kTumbler = "t/testhost/sim_tumbler/att";  // "sim:tumbler" sanitized
 const std::string kDaemonStatus = "t/testhost/status";
 
+/// A broker, a subscriber to `filter` (subscribed), then imud publishing to the broker.
+struct Published {
+  e2e::ScratchDir dir;
+  MosquittoBroker broker{dir};
+  std::unique_ptr<MqttSubscriber> sub;
+  std::unique_ptr<Imud> imud;
+  Published(const std::string& tag, const std::string& filter, const std::string& extra_mqtt = {}) : dir(tag) {
+    broker.start();
+    sub = std::make_unique<MqttSubscriber>(broker.port(), filter);
+    EXPECT_TRUE(sub->wait_subscribed());
+    imud = std::make_unique<Imud>(dir, imud_config(broker.uri("t"), extra_mqtt));
+  }
+};
+
+/// What a new subscriber to `topic` gets first: the retained message ("(nothing)" after 10 s).
+MqttMessage first_message_on(std::uint16_t port, const std::string& topic) {
+  MqttSubscriber late(port, topic);
+  if (!late.wait_for([](const auto& all) { return !all.empty(); }, 10s)) return {topic, "(nothing)", false, 0};
+  return late.messages()[0];
+}
+
 TEST(ImudMqtt, MessagesMatchTheTcpStream) {
-  e2e::ScratchDir dir("mqtt_match");
-  MosquittoBroker broker(dir);
-  broker.start();
-  MqttSubscriber sub(broker.port(), "t/#");
-  ASSERT_TRUE(sub.wait_subscribed());
-  Imud imud(dir, imud_config(broker.uri("t")));
-  ASSERT_NE(imud.port, 0) << imud.process->log();
-  auto client = watching(imud.port);
+  Published run("mqtt_match", "t/#");
+  auto& sub = *run.sub;
+  ASSERT_NE(run.imud->port, 0) << run.imud->process->log();
+  auto client = watching(run.imud->port);
 
   // Every ATT from the TCP stream, by device and estimate time.
   std::map<std::pair<std::string, std::int64_t>, json> tcp;
@@ -98,12 +115,11 @@ TEST(ImudMqtt, MessagesMatchTheTcpStream) {
   EXPECT_GT(matched["sim:tumbler"], 100u);
 
   // Presence: the daemon online, each device's DEVICE object, all retained for late subscribers.
-  MqttSubscriber late(broker.port(), "t/+/+/status");
-  MqttSubscriber late_daemon(broker.port(), kDaemonStatus);
+  const auto daemon = first_message_on(run.broker.port(), kDaemonStatus);
+  EXPECT_EQ(daemon.payload, "online");
+  EXPECT_TRUE(daemon.retained);
+  MqttSubscriber late(run.broker.port(), "t/+/+/status");
   ASSERT_TRUE(late.wait_for([](const auto& all) { return all.size() >= 2; }, 10s));
-  ASSERT_TRUE(late_daemon.wait_for([](const auto& all) { return !all.empty(); }, 10s));
-  EXPECT_EQ(late_daemon.messages()[0].payload, "online");
-  EXPECT_TRUE(late_daemon.messages()[0].retained);
   for (const auto& m : late.messages()) {
     const json d = json::parse(m.payload, nullptr, false);
     EXPECT_TRUE(m.retained) << m.topic;
@@ -114,33 +130,23 @@ TEST(ImudMqtt, MessagesMatchTheTcpStream) {
 }
 
 TEST(ImudMqtt, KillingImudDeliversTheLastWill) {
-  e2e::ScratchDir dir("mqtt_will");
-  MosquittoBroker broker(dir);
-  broker.start();
-  MqttSubscriber sub(broker.port(), kDaemonStatus);
-  ASSERT_TRUE(sub.wait_subscribed());
-  Imud imud(dir, imud_config(broker.uri("t")));
+  Published run("mqtt_will", kDaemonStatus);
+  auto& sub = *run.sub;
   ASSERT_TRUE(sub.wait_for([](const auto& all) { return !all.empty() && all.back().payload == "online"; }))
-      << imud.process->log();
-  imud.process->signal(SIGKILL);
+      << run.imud->process->log();
+  run.imud->process->signal(SIGKILL);
   ASSERT_TRUE(sub.wait_for([](const auto& all) { return all.back().payload == "offline"; }, 10s));
   // Retained: whoever subscribes later learns the daemon is gone.
-  MqttSubscriber late(broker.port(), kDaemonStatus);
-  ASSERT_TRUE(late.wait_for([](const auto& all) { return !all.empty(); }, 10s));
-  EXPECT_EQ(late.messages()[0].payload, "offline");
+  EXPECT_EQ(first_message_on(run.broker.port(), kDaemonStatus).payload, "offline");
 }
 
 TEST(ImudMqtt, ACleanStopSaysOfflineAndTheDevicesGone) {
-  e2e::ScratchDir dir("mqtt_stop");
-  MosquittoBroker broker(dir);
-  broker.start();
-  MqttSubscriber sub(broker.port(), "t/#");
-  ASSERT_TRUE(sub.wait_subscribed());
-  Imud imud(dir, imud_config(broker.uri("t")));
-  ASSERT_TRUE(sub.wait_for([](const auto& all) { return count_on(all, kTable) > 10; })) << imud.process->log();
+  Published run("mqtt_stop", "t/#");
+  auto& imud = *run.imud;
+  ASSERT_TRUE(run.sub->wait_for([](const auto& all) { return count_on(all, kTable) > 10; })) << imud.process->log();
   imud.process->signal(SIGTERM);
   EXPECT_EQ(imud.process->wait_exit(10s), 0);
-  const auto all = sub.messages();
+  const auto all = run.sub->messages();
   const auto daemon = on_topic(all, kDaemonStatus);
   ASSERT_FALSE(daemon.empty());
   EXPECT_EQ(daemon.back().payload, "offline");
@@ -177,9 +183,7 @@ TEST(ImudMqtt, ABrokerRestartIsSurvived) {
       << imud.process->log();
   EXPECT_TRUE(imud.process->wait_for_log("reconnected to", 5s));
   // Presence announced again, since the new broker has no retained messages.
-  MqttSubscriber late(broker.port(), kDaemonStatus);
-  ASSERT_TRUE(late.wait_for([](const auto& all) { return !all.empty(); }, 10s));
-  EXPECT_EQ(late.messages()[0].payload, "online");
+  EXPECT_EQ(first_message_on(broker.port(), kDaemonStatus).payload, "online");
   EXPECT_TRUE(client->next_of("ATT", 5s).is_object());
 }
 
@@ -232,12 +236,9 @@ TEST(ImudMqtt, NoBrokerAtStartDoesNotStopTheTcpStream) {
 }
 
 TEST(ImudMqtt, RawSamplesAndRatesWhenAsked) {
-  e2e::ScratchDir dir("mqtt_imu");
-  MosquittoBroker broker(dir);
-  broker.start();
-  MqttSubscriber sub(broker.port(), "t/testhost/table/#");
-  ASSERT_TRUE(sub.wait_subscribed());
-  Imud imud(dir, imud_config(broker.uri("t"), "rate_hz = 20\nimu = true\ntiming = true\n"));
+  Published run("mqtt_imu", "t/testhost/table/#", "rate_hz = 20\nimu = true\ntiming = true\n");
+  auto& sub = *run.sub;
+  auto& imud = *run.imud;
   const std::string imu_topic = "t/testhost/table/imu";
   ASSERT_TRUE(sub.wait_for([&](const auto& all) { return count_on(all, kTable) >= 21 && count_on(all, imu_topic) >= 200; }))
       << imud.process->log();
