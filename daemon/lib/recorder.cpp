@@ -2,12 +2,23 @@
 
 #include "imud/drivers/raw_capture.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
 namespace imud::daemon {
 
 namespace fs = std::filesystem;
+
+namespace {
+std::shared_ptr<spdlog::logger> record_log() {
+  static auto l = spdlog::get("daemon") ? spdlog::get("daemon") : spdlog::default_logger();
+  return l;
+}
+}  // namespace
 
 std::string recording_dir_name(const std::string& device_path) {
   std::string out;
@@ -49,21 +60,40 @@ void DeviceRecorder::write_raw(std::int64_t receive_ns, std::span<const std::uin
   if (!raw_) {
     const std::string path = (fs::path(directory_) / "raw.bin").string();
     raw_.reset(std::fopen(path.c_str(), "wb"));
-    if (!raw_) throw std::runtime_error("record: cannot create " + path);
+    if (!raw_) return fail("cannot create raw.bin");
     const std::string header = drivers::raw_capture_header(uri_);
-    std::fwrite(header.data(), 1, header.size(), raw_.get());
+    if (std::fwrite(header.data(), 1, header.size(), raw_.get()) != header.size()) return fail("writing raw.bin failed");
   }
   raw_record_.clear();
   drivers::append_raw_record(raw_record_, receive_ns, bytes);
-  std::fwrite(raw_record_.data(), 1, raw_record_.size(), raw_.get());
+  if (std::fwrite(raw_record_.data(), 1, raw_record_.size(), raw_.get()) != raw_record_.size())
+    fail("writing raw.bin failed");
 }
 
 void DeviceRecorder::flush() {
   std::lock_guard lock(mutex_);
   if (!samples_) return;
-  samples_->flush();
-  estimates_->flush();
-  if (raw_) std::fflush(raw_.get());
+  // The streams buffer, so a full disk shows here (or in a raw write), not in write().
+  if (!samples_->flush()) return fail("writing imu.csv failed");
+  if (!estimates_->flush()) return fail("writing estimate.tum failed");
+  if (raw_ && std::fflush(raw_.get()) != 0) fail("writing raw.bin failed");
+}
+
+bool DeviceRecorder::failed() const {
+  std::lock_guard lock(mutex_);
+  return failed_;
+}
+
+void DeviceRecorder::fail(const std::string& what) {
+  const int error = errno;
+  failed_ = true;
+  record_log()->error("record: {}: {}: {}; recording of this device stopped (what was written before is kept), "
+                      "it goes on streaming",
+                      directory_, what, error != 0 ? std::strerror(error) : "unknown error");
+  // Closing flushes once more; that may fail the same way and is not reported twice.
+  samples_.reset();
+  estimates_.reset();
+  raw_.reset();
 }
 
 void DeviceRecorder::close() {

@@ -7,6 +7,9 @@
 //                  on the first write_raw()
 // Writes come from the device's reader thread; flush() comes from the event loop's timer at least
 // once a second, so a crash loses at most a second, and a line cut short is dropped on replay.
+// A write that fails (disk full, file system gone read-only, I/O error) ends the recording of that
+// device, logged once with the reason: what was flushed before stays readable, and the device goes
+// on streaming to clients. Nothing here throws after construction.
 
 #include "imud/formats/euroc_csv.hpp"
 #include "imud/formats/tum_trajectory.hpp"
@@ -45,15 +48,21 @@ class DeviceRecorder {
   void close();
 
   const std::string& directory() const { return directory_; }
+  /// True once a write failed and the recording was stopped.
+  bool failed() const;
 
  private:
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::string directory_;
   std::string uri_;
   std::unique_ptr<formats::EurocCsvWriter> samples_;
   std::unique_ptr<formats::TumWriter> estimates_;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> raw_{nullptr, &std::fclose};
   std::vector<std::uint8_t> raw_record_;  // one record, reused
+  bool failed_ = false;
+
+  /// Stops recording after a failed write (mutex_ held); `what` and errno say why.
+  void fail(const std::string& what);
 };
 
 }  // namespace imud::daemon

@@ -52,13 +52,17 @@ RawCaptureSource::RawCaptureSource(std::string uri_text, const std::string& path
   if (!file_)
     throw std::invalid_argument("device '" + uri_ + "': cannot open " + path + ": " + std::strerror(errno));
   std::string header;
-  for (int c = std::fgetc(file_.get()); c != EOF && c != '\n' && header.size() < 4096;
-       c = std::fgetc(file_.get()))
-    header.push_back(static_cast<char>(c));
+  int c = std::fgetc(file_.get());
+  for (; c != EOF && c != '\n' && header.size() < 4096; c = std::fgetc(file_.get())) header.push_back(static_cast<char>(c));
   if (!header.starts_with(kRawCaptureMagic))
     throw std::invalid_argument("device '" + uri_ + "': " + path + " is not a raw capture (no '" +
                                 std::string(kRawCaptureMagic) + "' header)");
+  // A header without its end (a file cut within its first line) would hand a piece of the URI
+  // to the URI parser, and its complaint would not say what is wrong.
   const auto note = header.rfind(kRecordsNote);
+  if (c != '\n' || note == std::string::npos || note + kRecordsNote.size() != header.size())
+    throw std::invalid_argument("device '" + uri_ + "': " + path + ": the raw capture's header is cut short or damaged (" +
+                                std::to_string(header.size()) + " bytes without its end)");
   recorded_uri_ =
       header.substr(kRawCaptureMagic.size(),
                     note == std::string::npos ? std::string::npos : note - kRawCaptureMagic.size());

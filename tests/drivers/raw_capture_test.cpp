@@ -105,6 +105,20 @@ TEST_F(RawCaptureTest, CaptureCutShortReplaysUpToTheLastWholeRecord) {
   EXPECT_GT(source.trailing_bytes(), 0u);
 }
 
+TEST_F(RawCaptureTest, HeaderCutShortIsNamedAsSuch) {
+  const std::string header = raw_capture_header("serial:/dev/ttyACM0?protocol=mavlink");
+  for (const std::size_t keep : {header.size() - 1, header.size() / 2, std::size_t{30}}) {
+    const auto path = (dir_ / "cut.bin").string();
+    std::ofstream(path, std::ios::binary).write(header.data(), static_cast<std::streamsize>(keep));
+    try {
+      RawCaptureSource source("replay:" + path, path, ReplayOptions{});
+      ADD_FAILURE() << "a header of " << keep << " bytes was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("header is cut short"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(RawCaptureTest, LoopAndNonCapturesAreRefused) {
   const auto path = write_capture(2, "serial:/dev/ttyACM0?protocol=mavlink");
   EXPECT_THROW(open_source(parse_device_uri("replay:" + path + "?loop=1")), std::invalid_argument);

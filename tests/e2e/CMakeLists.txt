@@ -1,6 +1,7 @@
 # End-to-end: start the real imud binary and talk to it over TCP.
 imud_add_test_suite(imud_e2e_tests
   imud_process.cpp
+  watcher.cpp
   protocol_e2e_test.cpp
   recording_e2e_test.cpp
   lifecycle_e2e_test.cpp
@@ -8,6 +9,7 @@ imud_add_test_suite(imud_e2e_tests
   serial_e2e_test.cpp
   hostile_clients_e2e_test.cpp
   device_faults_e2e_test.cpp
+  file_faults_e2e_test.cpp
 )
 # The line client (real POSIX sockets) comes from the daemon library; the daemon itself is the binary.
 target_link_libraries(imud_e2e_tests PRIVATE imud_daemon_core imud::formats)

@@ -4,6 +4,7 @@
 // plugged back in many times. Beside it a replayed 1 kHz device must keep streaming untouched.
 
 #include "imud_process.hpp"
+#include "watcher.hpp"
 
 #include "imud/drivers/mavlink/encoder.hpp"
 #include "imud/drivers/pseudo_terminal.hpp"
@@ -55,80 +56,6 @@ struct PtyDevice {
   explicit PtyDevice(const std::string& link) { pty.create_link(link); }
   bool send(const ImuSample& s) { return pty.write(drivers::mavlink::encode_highres_imu(s, {seq++, 1, 1})); }
 };
-
-/// Collects what a watching client receives, per device, on its own thread.
-class Watcher {
- public:
-  explicit Watcher(std::uint16_t port) : client_(port) {
-    client_.send("?WATCH={\"enable\":true,\"json\":true}\n");
-    thread_ = std::thread([this] { run(); });
-  }
-  ~Watcher() { stop(); }
-  void stop() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-  }
-  /// Waits until `pred()` holds (checked under the lock) or `timeout` passes.
-  template <class Pred>
-  bool wait(Pred pred, std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-      {
-        std::lock_guard lock(mutex_);
-        if (pred()) return true;
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    return false;
-  }
-  std::mutex mutex_;
-  std::map<std::string, std::vector<std::int64_t>> att_t_ns;  // per device, in arrival order
-  std::map<std::string, std::vector<json>> devices;           // DEVICE objects per path
-  long bad_lines = 0;                                          // non-finite or non-unit output
-
- private:
-  void run() {
-    while (!stop_) {
-      std::optional<std::string> line;
-      try {
-        line = client_.tcp.read_line(200ms);
-      } catch (const std::exception&) {
-        return;
-      }
-      if (!line) continue;
-      const json j = json::parse(*line, nullptr, false);
-      std::lock_guard lock(mutex_);
-      if (j.is_discarded() || line->find("null") != std::string::npos || line->find("nan") != std::string::npos) {
-        ++bad_lines;
-        continue;
-      }
-      const std::string cls = j.value("class", "");
-      if (cls == "DEVICE") devices[j.value("path", "")].push_back(j);
-      if (cls != "ATT") continue;
-      double norm2 = 0;
-      for (const auto& v : j["q_world_body"]) norm2 += v.get<double>() * v.get<double>();
-      if (!(std::abs(norm2 - 1.0) < 1e-6)) ++bad_lines;
-      att_t_ns[j.value("device", "")].push_back(j.value("imud_t_ns", std::int64_t{0}));
-    }
-  }
-  Client client_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
-
-/// Every step of the steady 1 kHz device is 1 ms: it lost nothing while the other one misbehaved.
-long gaps_in(const std::vector<std::int64_t>& t) {
-  long gaps = 0;
-  for (std::size_t i = 1; i < t.size(); ++i)
-    if (t[i] - t[i - 1] != 1'000'000) ++gaps;
-  return gaps;
-}
-
-bool strictly_increasing(const std::vector<std::int64_t>& t) {
-  for (std::size_t i = 1; i < t.size(); ++i)
-    if (t[i] <= t[i - 1]) return false;
-  return true;
-}
 
 long cpu_ticks(int pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
@@ -252,7 +179,7 @@ TEST(DeviceFaultsE2e, UnpluggedAndPluggedBackManyTimesEachIsAnnouncedTimeGoesOn)
       PtyDevice device(link_dir.file("imu"));
       std::size_t before;
       {
-        std::lock_guard lock(w.mutex_);
+        std::lock_guard lock(w.mutex);
         before = w.att_t_ns["faulty"].size();
       }
       std::int64_t t = 0;
