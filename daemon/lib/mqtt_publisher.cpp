@@ -16,6 +16,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 namespace imud::daemon {
 
@@ -85,6 +86,7 @@ struct MqttPublisher::Impl {
   std::atomic<bool> connected{false};
   std::atomic<bool> announce{false};        // (re)connected: publish online and every device's status
   std::atomic<bool> reset_backoff{false};
+  bool refused = false;                     // network thread: the broker answered the CONNECT with a refusal
   std::atomic<std::int64_t> in_library{0};  // handed to libmosquitto, not yet written / acknowledged
 
   std::mutex wait_mutex;
@@ -169,6 +171,7 @@ struct MqttPublisher::Impl {
   void on_connect(int rc) {
     if (rc != 0) {
       note_failure(std::string("the broker refused the connection: ") + mosquitto_connack_string(rc));
+      refused = true;  // the loop's own error for this attempt ("connection refused") says no more
       return;
     }
     if (options.qos == 0) in_library = 0;  // what the library dropped with the old connection
@@ -258,7 +261,7 @@ struct MqttPublisher::Impl {
       const int saved_errno = errno;
       if (rc != MOSQ_ERR_SUCCESS && !stop_net) {
         // The library closed the socket (and called on_disconnect when it had been connected).
-        if (!connected) note_failure(error_text(rc, saved_errno));
+        if (!connected && !std::exchange(refused, false)) note_failure(error_text(rc, saved_errno));
         wait_backoff();
       }
     }

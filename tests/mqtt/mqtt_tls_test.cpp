@@ -64,7 +64,11 @@ TEST(ImudMqtt, TlsAndAPassword) {
   EXPECT_TRUE(refused.wait_for_log("the broker refused the connection", 10s)) << refused.log();
   e2e::Client client(port);
   client.send("?WATCH={\"enable\":true,\"json\":true};");
-  EXPECT_TRUE(client.next_of("ATT", 10s).is_object());
+  for (int i = 0; i < 400; ++i) ASSERT_TRUE(client.next_of("ATT", 10s).is_object());  // 2 s: several retries
+  const std::string log = refused.log();
+  std::size_t errors = 0;
+  for (auto at = log.find("cannot connect"); at != std::string::npos; at = log.find("cannot connect", at + 1)) ++errors;
+  EXPECT_EQ(errors, 1u) << "one error line per distinct reason, the retries at debug level:\n" << log;
 }
 
 }  // namespace
