@@ -2,7 +2,8 @@
 # imud publishing to a loopback MQTT broker, measured from a subscriber: messages per second that
 # arrive with N simulated devices at RATE Hz each, and the latency from a sample entering the
 # tracker to its ATT message reaching the subscriber (p50/p99/max, from imud_mqtt_probe), plus
-# imud's own count of what it published and dropped (its exit line) and its CPU time.
+# imud's own count of what it published and dropped (its exit line) and its CPU time. For
+# comparison, one TCP client (imud_probe) measures the same latency on the same imud meanwhile.
 #
 #   bench/mqtt_load.sh [-n DEVICES] [-r RATE_HZ] [-t SECONDS] [-q QOS] [-b BUILD_DIR] [--no-build]
 #
@@ -34,10 +35,11 @@ done
 if ((build)); then
   cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DIMUD_BUILD_TESTS=OFF \
     -DIMUD_BUILD_BENCH=OFF >/dev/null
-  ninja -C "$build_dir" daemon/imud daemon/imud_mqtt_probe
+  ninja -C "$build_dir" daemon/imud daemon/imud_mqtt_probe daemon/imud_probe
 fi
 imud="$build_dir/daemon/imud"
 probe="$build_dir/daemon/imud_mqtt_probe"
+tcp_probe="$build_dir/daemon/imud_probe"
 work=$(mktemp -d /tmp/imud_mqtt_bench.XXXXXX)
 pids=()
 cleanup() {
@@ -47,7 +49,7 @@ cleanup() {
 trap cleanup EXIT
 
 port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
-printf 'listener %s 127.0.0.1\nallow_anonymous true\npersistence false\n' "$port" > "$work/mosquitto.conf"
+printf 'listener %s 127.0.0.1\nallow_anonymous true\npersistence false\nset_tcp_nodelay true\n' "$port" > "$work/mosquitto.conf"
 mosquitto -c "$work/mosquitto.conf" 2> "$work/mosquitto.log" &
 pids+=($!)
 for _ in $(seq 100); do (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null && break; sleep 0.05; done
@@ -72,8 +74,14 @@ cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
 echo "imud: $devices devices x $rate Hz (offered $((devices * rate)) ATT/s), QoS $qos, broker 127.0.0.1:$port"
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
 sleep 1
+tcp_port=$(sed -n 's/.*listening on .*:\([0-9][0-9]*\)$/\1/p' "$work/imud.log" | head -1)
 ticks0=$(cpu_ticks "$imud_pid")
-"$probe" "$port" 'bench/bench/+/att' "$seconds" 1
+if [[ -x $tcp_probe && -n $tcp_port ]]; then
+  (sleep 1; echo "TCP, one client: $("$tcp_probe" "$tcp_port" 1 "$seconds")") &
+  pids+=($!)
+fi
+echo "MQTT: $("$probe" "$port" 'bench/bench/+/att' "$seconds" 1 | paste -sd ' ')"
+wait "${pids[-1]}" 2>/dev/null || true
 ticks1=$(cpu_ticks "$imud_pid")
 awk -v t="$((ticks1 - ticks0))" -v hz="$clk_tck" -v s="$((seconds + 1))" \
   'BEGIN { printf "imud CPU: %.0f %% of one core\n", 100 * t / hz / s }'
