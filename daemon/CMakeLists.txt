@@ -28,6 +28,7 @@ target_link_libraries(imud_daemon_core
   PUBLIC imud::drivers imud::fusion imud::formats nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus)
 imud_target_defaults(imud_daemon_core)
+imud_glue_code(imud_daemon_core)
 # The live display's web server: Boost.Beast (header-only, Debian libboost-dev) on Boost.Asio, on a
 # loop of its own. The page is served from the source tree unless [http] root/modules say otherwise.
 find_package(Boost 1.74 REQUIRED)
@@ -51,18 +52,22 @@ add_executable(imuctl
 )
 target_link_libraries(imuctl PRIVATE imud_daemon_core imud::sim imud::formats imud::fusion CLI11::CLI11 spdlog::spdlog)
 imud_target_defaults(imuctl)
+imud_glue_code(imuctl)
 
 add_executable(imud
   imud/main.cpp
 )
 target_link_libraries(imud PRIVATE imud_daemon_core imud::drivers imud::sim imud::fusion CLI11::CLI11 spdlog::spdlog)
 imud_target_defaults(imud)
+imud_glue_code(imud)
 
 # Client-side measurement tool (latency, rates); not installed.
 add_executable(imud_probe tools/imud_probe.cpp)
 imud_target_defaults(imud_probe)
+imud_glue_code(imud_probe)
 
 # Subscriber-side measurement of the MQTT output (rate, latency); not installed.
 add_executable(imud_mqtt_probe tools/imud_mqtt_probe.cpp)
 target_link_libraries(imud_mqtt_probe PRIVATE PkgConfig::libmosquitto)
 imud_target_defaults(imud_mqtt_probe)
+imud_glue_code(imud_mqtt_probe)

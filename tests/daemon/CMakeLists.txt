@@ -7,3 +7,4 @@ imud_add_test_suite(imud_daemon_tests
   log_budget_test.cpp
 )
 target_link_libraries(imud_daemon_tests PRIVATE imud_daemon_core)
+imud_glue_code(imud_daemon_tests)

@@ -5,3 +5,4 @@ imud_add_test_suite(imud_drivers_tests
   raw_capture_test.cpp
 )
 target_link_libraries(imud_drivers_tests PRIVATE imud::drivers imud::formats)
+imud_glue_code(imud_drivers_tests)

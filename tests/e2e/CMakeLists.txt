@@ -14,3 +14,4 @@ imud_add_test_suite(imud_e2e_tests
 # The line client (real POSIX sockets) comes from the daemon library; the daemon itself is the binary.
 target_link_libraries(imud_e2e_tests PRIVATE imud_daemon_core imud::formats)
 add_dependencies(imud_e2e_tests imud imuctl)
+imud_glue_code(imud_e2e_tests)

@@ -17,3 +17,4 @@ add_test(NAME imuctl_hid_describe_broken
   COMMAND imuctl hid describe ${PROJECT_SOURCE_DIR}/tests/data/hid/broken_descriptor.hex)
 set_tests_properties(imuctl_hid_describe_broken PROPERTIES
   PASS_REGULAR_EXPRESSION "report descriptor byte 6: item 0x26 needs 2 data bytes")
+imud_glue_code(imud_hid_tests)

@@ -12,3 +12,4 @@ imud_add_test_suite(imud_mqtt_tests
 target_include_directories(imud_mqtt_tests PRIVATE ../e2e)
 target_link_libraries(imud_mqtt_tests PRIVATE imud_daemon_core PkgConfig::libmosquitto)
 add_dependencies(imud_mqtt_tests imud)
+imud_glue_code(imud_mqtt_tests)

@@ -10,3 +10,4 @@ imud_add_test_suite(imud_serial_tests
   tty_baud_test.cpp
 )
 target_link_libraries(imud_serial_tests PRIVATE imud::drivers)
+imud_glue_code(imud_serial_tests)

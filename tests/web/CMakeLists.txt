@@ -19,3 +19,4 @@ add_test(NAME web_http_e2e
 # Each starts its own imud on free ports; the browser test is the heavy one, run it alone.
 set_tests_properties(web_page_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 set_tests_properties(web_http_e2e PROPERTIES TIMEOUT 120)
+imud_glue_code(imud_web_tests)
