@@ -69,6 +69,7 @@ void init_library_once() {
 struct MqttPublisher::Impl {
   MqttOptions options;
   std::vector<DeviceInfo> devices;  // publisher thread's copy (statuses)
+  std::vector<bool> announced;      // its runner has said present or gone at least once
   std::vector<MqttDeviceTopics> topics;
   std::string hostname_level;
   std::string daemon_status_topic;
@@ -109,6 +110,7 @@ struct MqttPublisher::Impl {
         outbox(devices.size(), o.queue_limit),
         att_decimator(devices.size()),
         imu_decimator(devices.size()) {
+    announced.assign(devices.size(), false);
     std::vector<std::string> paths;
     for (const auto& info : devices) paths.push_back(info.path);
     for (const auto& level : mqtt_device_levels(paths))
@@ -336,10 +338,15 @@ struct MqttPublisher::Impl {
     while (true) {
       const bool stopping = stop_pub;
       auto work = outbox.take(stopping ? std::chrono::milliseconds(0) : std::chrono::milliseconds(1000));
-      for (auto& [i, info] : work.devices) devices[i] = std::move(info);
+      for (auto& [i, info] : work.devices) {
+        devices[i] = std::move(info);
+        announced[i] = true;
+      }
       if (connected && announce.exchange(false)) {
         send(daemon_status_topic, kOnline, std::max(options.qos, kMinStatusQos), true);
-        for (std::size_t i = 0; i < devices.size(); ++i) send_status(i);
+        // Not before the runner has spoken: a device being opened is not "gone".
+        for (std::size_t i = 0; i < devices.size(); ++i)
+          if (announced[i]) send_status(i);
       } else if (connected) {
         for (const auto& [i, info] : work.devices) send_status(i);
       }

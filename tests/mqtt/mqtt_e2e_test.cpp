@@ -152,6 +152,9 @@ TEST(ImudMqtt, ACleanStopSaysOfflineAndTheDevicesGone) {
   EXPECT_EQ(daemon.back().payload, "offline");
   const auto table = on_topic(all, "t/testhost/table/status");
   ASSERT_FALSE(table.empty());
+  // Present first (never "gone" while imud is still opening it), gone at the end.
+  EXPECT_TRUE(json::parse(table.front().payload, nullptr, false).value("activated", json()).is_string())
+      << table.front().payload;
   const json last = json::parse(table.back().payload, nullptr, false);
   EXPECT_EQ(last.value("path", ""), "table");
   EXPECT_EQ(last.value("activated", json()), 0) << table.back().payload;  // gone, as gpsd says it
