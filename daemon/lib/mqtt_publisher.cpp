@@ -149,6 +149,10 @@ struct MqttPublisher::Impl {
     if (tls) {
       if (options.cert_file.empty() != options.key_file.empty())
         throw std::runtime_error("mqtt: a client certificate needs both cert_file and key_file");
+      for (const auto& [key, file] : {std::pair{"ca_file", &options.ca_file}, std::pair{"cert_file", &options.cert_file},
+                                      std::pair{"key_file", &options.key_file}})
+        if (!file->empty() && ::access(file->c_str(), R_OK) != 0)
+          throw std::runtime_error("mqtt." + std::string(key) + " " + *file + ": " + std::strerror(errno));
       const char* ca_file = options.ca_file.empty() ? nullptr : options.ca_file.c_str();
       const char* ca_path = ca_file ? nullptr : "/etc/ssl/certs";  // the system's trusted CAs
       check(mosquitto_tls_set(mosq, ca_file, ca_path, options.cert_file.empty() ? nullptr : options.cert_file.c_str(),

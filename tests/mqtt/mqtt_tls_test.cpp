@@ -71,5 +71,14 @@ TEST(ImudMqtt, TlsAndAPassword) {
   EXPECT_EQ(errors, 1u) << "one error line per distinct reason, the retries at debug level:\n" << log;
 }
 
+TEST(ImudMqtt, AnUnreadableCaFileFailsAtStartNamingIt) {
+  e2e::ScratchDir dir("mqtt_tls_noca");
+  e2e::write_text(dir.file("imud.toml"), "[mqtt]\nca_file = \"" + dir.file("none.pem") + "\"\n");
+  e2e::ImudProcess imud({"--config", dir.file("imud.toml"), "--listen", "127.0.0.1:0"}, dir.file("imud.log"));
+  EXPECT_EQ(imud.wait_exit(20s), 1);
+  EXPECT_NE(imud.log().find("mqtt.ca_file " + dir.file("none.pem") + ": No such file"), std::string::npos)
+      << imud.log();
+}
+
 }  // namespace
 }  // namespace imud::mqtt_test
