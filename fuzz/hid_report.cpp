@@ -4,10 +4,13 @@
 // sample must be finite; a broken descriptor may only be refused with an exception.
 //
 // Input: byte 0 picks the device; then records of [u16 little-endian length][bytes]: the report
-// descriptor, the feature report the device answers with, then input reports.
+// descriptor, the feature report the device answers with, then input reports. Over Bluetooth every
+// report gets its CRC32 made right first: random bytes never pass it, and the decoding behind it
+// would go untested.
 
 #include "fuzz_util.hpp"
 
+#include "imud/drivers/hid/crc32.hpp"
 #include "imud/drivers/hid/dualsense.hpp"
 #include "imud/drivers/hid/dualshock4.hpp"
 #include "imud/drivers/hid/report_decoder.hpp"
@@ -54,6 +57,16 @@ std::span<const std::uint8_t> next_record(std::span<const std::uint8_t>& in) {
   return record;
 }
 
+/// The report with its last four bytes replaced by the CRC32 of `seed` and the rest (Sony Bluetooth).
+std::vector<std::uint8_t> with_good_crc(std::span<const std::uint8_t> report, std::uint8_t seed) {
+  std::vector<std::uint8_t> out(report.begin(), report.end());
+  if (out.size() < 5) return out;
+  const std::uint8_t seed_bytes[1] = {seed};
+  const std::uint32_t crc = crc32(std::span<const std::uint8_t>(out).first(out.size() - 4), crc32(seed_bytes));
+  for (std::size_t k = 0; k < 4; ++k) out[out.size() - 4 + k] = static_cast<std::uint8_t>(crc >> (8 * k));
+  return out;
+}
+
 HidDeviceInfo device_for(std::uint8_t selector) {
   HidDeviceInfo info;
   info.bus = HidBus::usb;
@@ -78,7 +91,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   HidDeviceInfo info = device_for(data[0]);
   const auto descriptor = next_record(in);
   info.report_descriptor.assign(descriptor.begin(), descriptor.end());
-  const auto feature = next_record(in);
+  const bool bluetooth = info.bus == HidBus::bluetooth;
+  const auto feature_record = next_record(in);
+  const auto feature = bluetooth ? with_good_crc(feature_record, 0xA3)  // "DATA | Feature" header byte
+                                 : std::vector<std::uint8_t>(feature_record.begin(), feature_record.end());
 
   const DriverMatch match = match_hid_driver(info);
   if (!match.driver) return 0;
@@ -93,7 +109,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::int64_t host_ns = 1'000'000;
   imud::fusion::ImuSample sample;
   while (!in.empty()) {
-    const auto report = next_record(in);
+    const auto record = next_record(in);
+    const auto report = bluetooth ? with_good_crc(record, 0xA1)  // "DATA | Input" header byte
+                                  : std::vector<std::uint8_t>(record.begin(), record.end());
     const auto result = decoder->decode(report, host_ns, sample);
     if (result && *result) imud::fuzz::require(imud::fuzz::sample_is_finite(sample));
     host_ns += 1'000'000;

@@ -1,11 +1,13 @@
 // WitMotion: the whole serial path on the input as a byte stream, and the pure decoder on the input
-// as one frame (any length: only 11-byte frames with a good sum may decode).
+// as one frame (any length: only 11-byte frames with a good sum may decode); then the stream again
+// with every frame's sum made right, so the assembler sees many more frames than random bytes give.
 
 #include "serial_stream.hpp"
 
 #include "imud/drivers/witmotion/decoder.hpp"
 
 #include <variant>
+#include <vector>
 
 namespace {
 
@@ -15,6 +17,21 @@ bool message_is_finite(const imud::drivers::witmotion::Message& message) {
   if (const auto* g = std::get_if<Gyro>(&message)) return g->gyro_rad_s.allFinite();
   if (const auto* m = std::get_if<Mag>(&message)) return !m->mag_uT || m->mag_uT->allFinite();
   return true;
+}
+
+/// Writes the right sum into every 11 bytes that start at a 0x55, scanning on after each frame.
+std::vector<std::uint8_t> with_good_sums(std::span<const std::uint8_t> in) {
+  using namespace imud::drivers::witmotion;
+  std::vector<std::uint8_t> out(in.begin(), in.end());
+  for (std::size_t i = 0; i + kFrameSize <= out.size();) {
+    if (out[i] != kStartByte) {
+      ++i;
+      continue;
+    }
+    out[i + kFrameSize - 1] = checksum(std::span<const std::uint8_t>(out).subspan(i, kFrameSize - 1));
+    i += kFrameSize;
+  }
+  return out;
 }
 
 }  // namespace
@@ -33,5 +50,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::require(size == drivers::witmotion::kFrameSize);
     fuzz::require(message_is_finite(*message));
   }
+  if (size > 0) fuzz::run_serial_stream(drivers::Protocol::witmotion, options, with_good_sums(bytes));
   return 0;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace imud::daemon {
@@ -304,10 +305,14 @@ DaemonConfig load_config_file(const std::string& path) {
 std::vector<std::string> device_paths(const std::vector<DeviceConfig>& devices) {
   std::vector<std::string> paths;
   std::map<std::string, int> seen;
+  // Every path handed out so far: a device may be named what an earlier duplicate became ("x",
+  // "x", "x#2"), and two devices with one path would share a WATCH filter and a recording folder.
+  std::set<std::string> taken;
   for (const auto& d : devices) {
-    std::string p = d.name.empty() ? d.uri : d.name;
-    const int n = ++seen[p];
-    if (n > 1) p += "#" + std::to_string(n);
+    const std::string base = d.name.empty() ? d.uri : d.name;
+    int n = ++seen[base];
+    std::string p = n > 1 ? base + "#" + std::to_string(n) : base;
+    while (!taken.insert(p).second) p = base + "#" + std::to_string(n = ++seen[base]);
     paths.push_back(p);
   }
   return paths;

@@ -115,6 +115,16 @@ TEST(Config, DuplicatePathsAreMadeUnique) {
   EXPECT_EQ(device_paths(d), (std::vector<std::string>{"sim:default", "sim:default#2", "replay:x"}));
 }
 
+// Found by fuzz/config: "x", "x", "x#2" gave the second and third device the same path.
+TEST(Config, PathsStayUniqueWhenANameLooksLikeAMadeUpOne) {
+  std::vector<DeviceConfig> d(4);
+  d[0].uri = d[1].uri = "sim:default";
+  d[2].name = "sim:default#2";
+  d[3].uri = "sim:default";
+  EXPECT_EQ(device_paths(d),
+            (std::vector<std::string>{"sim:default", "sim:default#2", "sim:default#2#2", "sim:default#3"}));
+}
+
 TEST(ListenAddress, Parses) {
   EXPECT_EQ(parse_listen_address("0.0.0.0:2948")->host, "0.0.0.0");
   EXPECT_EQ(parse_listen_address("[::1]:0")->port, 0);
