@@ -49,9 +49,13 @@ add_executable(imuctl
   imuctl/cmd_watch.cpp
   imuctl/cmd_dump.cpp
   imuctl/cmd_hid.cpp
+  imuctl/stop_signal.cpp
 )
 target_link_libraries(imuctl PRIVATE imud_daemon_core imud::sim imud::formats imud::fusion CLI11::CLI11 spdlog::spdlog)
 imud_target_defaults(imuctl)
+# One translation unit for all commands: each includes CLI11, which is header-only, so its code was
+# compiled (and, under the sanitizers, instrumented) once per command file.
+set_target_properties(imuctl PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 imud_glue_code(imuctl)
 
 add_executable(imud

@@ -1,6 +1,7 @@
 // imuctl dump [HOST:PORT]: the daemon's JSON stream on stdout, one object per line, for scripts.
 
 #include "commands.hpp"
+#include "stop_signal.hpp"
 
 #include "listen_address.hpp"
 #include "tcp_client.hpp"
@@ -9,7 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include <csignal>
 #include <cstdio>
 #include <memory>
 
@@ -17,7 +17,6 @@ namespace imud::imuctl {
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
 
 struct DumpOptions {
   std::string address = "127.0.0.1:2948";
@@ -35,8 +34,7 @@ int run_dump(const DumpOptions& o) {
     spdlog::error("'{}' is not HOST:PORT", o.address);
     return 2;
   }
-  std::signal(SIGINT, [](int) { g_stop = 1; });
-  std::signal(SIGPIPE, SIG_IGN);
+  install_stop_signals();
   daemon::TcpLineClient client;
   try {
     client.connect(address->host, address->port, std::chrono::seconds(5));
@@ -47,7 +45,7 @@ int run_dump(const DumpOptions& o) {
     if (!o.device.empty()) watch["device"] = o.device;
     client.send("?WATCH=" + watch.dump() + ";\n");
     long objects = 0;
-    while (!g_stop) {
+    while (!stop_requested()) {
       const auto line = client.read_line(std::chrono::milliseconds(200));
       if (!line) continue;
       std::fputs(line->c_str(), stdout);

@@ -3,6 +3,7 @@
 // would a device on a USB cable.
 
 #include "cmd_sim_pty.hpp"
+#include "stop_signal.hpp"
 
 #include "imud/drivers/mavlink/encoder.hpp"
 #include "imud/drivers/pseudo_terminal.hpp"
@@ -11,14 +12,10 @@
 #include "imud/drivers/ximu3/encoder.hpp"
 #include "imud/sim/builtin_scenarios.hpp"
 
-#include <csignal>
 #include <cstdio>
 #include <vector>
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_stop_signal(int) { g_stop = 1; }
 
 // x-IMU3 magnetometer messages are in arbitrary units; 1 a.u. = 50 µT keeps them near 1.
 constexpr double kXimu3MagUtPerUnit = 50.0;
@@ -43,11 +40,10 @@ int imud::imuctl::run_sim_pty(const SimPtyOptions& o) {
   std::printf("%s\n", o.link_path.empty() ? pty.slave_path().c_str() : o.link_path.c_str());
   std::fflush(stdout);
 
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
+  imuctl::install_stop_signals();
   std::vector<std::uint8_t> bytes;
   std::uint8_t seq = 0;
-  while (!g_stop) {
+  while (!imuctl::stop_requested()) {
     imud::fusion::ImuSample sample;
     const auto status = source.read(sample, std::chrono::milliseconds(100));
     if (status == imud::drivers::ReadStatus::end) break;

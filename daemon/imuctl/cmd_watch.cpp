@@ -2,6 +2,7 @@
 // cursor moves, so it works over ssh); reconnects when the daemon goes away.
 
 #include "commands.hpp"
+#include "stop_signal.hpp"
 
 #include "listen_address.hpp"
 #include "tcp_client.hpp"
@@ -10,7 +11,6 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <deque>
 #include <map>
@@ -25,7 +25,6 @@ namespace {
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-volatile std::sig_atomic_t g_stop = 0;
 
 struct WatchOptions {
   std::string address = "127.0.0.1:2948";
@@ -103,20 +102,19 @@ int run_watch(const WatchOptions& o) {
     std::fprintf(stderr, "imuctl: '%s' is not HOST:PORT\n", o.address.c_str());
     return 2;
   }
-  std::signal(SIGINT, [](int) { g_stop = 1; });
-  std::signal(SIGPIPE, SIG_IGN);
+  install_stop_signals();
   std::fputs("\x1b[?25l\x1b[2J", stdout);  // hide the cursor, clear once
   std::map<std::string, DeviceView> devices;
   std::string state = "connecting";
   auto last_draw = Clock::time_point{};
-  while (!g_stop) {
+  while (!stop_requested()) {
     daemon::TcpLineClient client;
     try {
       client.connect(address->host, address->port, std::chrono::seconds(2));
       json watch{{"enable", true}, {"json", true}, {"rate", o.rate_hz}, {"frame", o.frame}};
       client.send("?WATCH=" + watch.dump() + ";\n");
       state = "connected";
-      while (!g_stop) {
+      while (!stop_requested()) {
         const auto text = client.read_line(std::chrono::milliseconds(100));
         const auto now = Clock::now();
         if (text) {
@@ -150,7 +148,7 @@ int run_watch(const WatchOptions& o) {
       state = std::string(e.what()) + "; retrying every second";
       for (auto& [path, d] : devices) d.arrivals.clear();
       draw(o.address, state, devices);
-      for (int i = 0; i < 10 && !g_stop; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      for (int i = 0; i < 10 && !stop_requested(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
   }
   std::fputs("\x1b[?25h\n", stdout);  // cursor back
