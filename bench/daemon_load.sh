@@ -14,6 +14,7 @@
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+source "$here/bench/imud_port.sh"
 clients_list="1 8 32"
 seconds=20
 rate=1000
@@ -61,13 +62,7 @@ hwm_kib() { awk '/^VmHWM:/ {print $2}' "/proc/$1/status"; }
 start_imud() {  # DEVICE_URI LOG; sets imud_pid and port
   "$imud" --device "$1" --listen 127.0.0.1:0 --log-level info >"$2" 2>&1 &
   imud_pid=$!
-  port=""
-  for _ in $(seq 600); do
-    port=$(sed -n 's/.*listening on .*:\([0-9][0-9]*\)$/\1/p' "$2" | head -1)
-    [[ -n $port ]] && break
-    sleep 0.05
-  done
-  [[ -n $port ]] || { echo "imud did not start:" >&2; cat "$2" >&2; exit 1; }
+  port=$(imud_port "$2")
 }
 
 stop_imud() {

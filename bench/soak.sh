@@ -12,6 +12,7 @@
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+source "$here/bench/imud_port.sh"
 seconds_of_data=3600
 clients=4
 window=10
@@ -51,13 +52,7 @@ samples=$(($(wc -l < "$work/soak.csv.part") - 1))
 
 "$build_dir/daemon/imud" --device "replay:$work/soak.csv?speed=max" --listen 127.0.0.1:0 > "$work/imud.log" 2>&1 &
 imud_pid=$!
-port=""
-for _ in $(seq 600); do
-  port=$(sed -n 's/.*listening on .*:\([0-9][0-9]*\)$/\1/p' "$work/imud.log" | head -1)
-  [[ -n $port ]] && break
-  sleep 0.05
-done
-[[ -n $port ]] || { cat "$work/imud.log" >&2; exit 1; }
+port=$(imud_port "$work/imud.log")
 # One client reading everything for the whole run keeps the pace between the probe's windows.
 "$build_dir/daemon/imuctl" dump "127.0.0.1:$port" > /dev/null 2>&1 &
 dump_pid=$!
