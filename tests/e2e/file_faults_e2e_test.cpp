@@ -148,5 +148,25 @@ TEST(FileFaultsE2e, ReadOnlyRecordingDirectoryIsRefusedAtStartWithTheReason) {
   EXPECT_NE(imud.log().find("Read-only file system"), std::string::npos) << imud.log();
 }
 
+TEST(FileFaultsE2e, BrokenScenarioFilesFailAtStartNamingFileAndKey) {
+  ScratchDir dir("scenarios");
+  const std::string whole = read_text((std::filesystem::path(IMUD_SOURCE_DIR) / "sim/scenarios/spin_in_place.toml").string());
+  const std::size_t mass_line = whole.find("mass = 0.1");
+  ASSERT_NE(mass_line, std::string::npos);
+  auto check = [&](const std::string& name, const std::string& text, const std::string& expected) {
+    write_text(dir.file(name), text);
+    ImudProcess imud({"--device", "sim:" + dir.file(name), "--listen", "127.0.0.1:0"}, dir.file(name + ".log"));
+    EXPECT_EQ(imud.wait_exit(), 1) << name << "\n" << imud.log();
+    EXPECT_NE(imud.log().find(expected), std::string::npos) << name << ": expected '" << expected << "'\n"
+                                                            << imud.log();
+  };
+  check("empty.toml", "", "body: missing (required)");
+  // Cut inside the value of mass (0.1 -> 0): the file parses, the value is refused.
+  check("cut.toml", whole.substr(0, mass_line + 8), "body.mass: must be > 0, got 0 (line 4)");
+  // Cut inside an array: a TOML syntax error, with its line.
+  check("cut_array.toml", whole.substr(0, whole.find("[0.0, 2e-4")), "cut_array.toml:5:");
+  check("binary.toml", std::string("\x00\xff\x13[body\x01", 8), "binary.toml:1:");
+}
+
 }  // namespace
 }  // namespace imud::e2e
