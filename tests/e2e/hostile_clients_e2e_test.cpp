@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <thread>
@@ -233,6 +234,8 @@ TEST(HostileClientsE2e, EveryoneElseKeepsFullRateAndEachCaseIsCounted) {
   const long rss_after_kib = resident_kib(r.imud->pid());
   good.tcp.close();  // not reading any more: it must not be dropped as slow in the counts below
 
+  std::printf("hostile clients: the ordinary client got %ld ATT with %ld gaps; imud RSS %ld KiB before, %ld KiB after\n",
+              good_atts.load(), good_gaps.load(), rss_before_kib, rss_after_kib);
   EXPECT_GT(good_atts.load(), atts_after_storm + 400);
   EXPECT_EQ(good_gaps.load(), 0) << "the ordinary client lost reports";
   // 8 MiB of one line and 256 KiB of garbage were sent: none of it may have been kept.
