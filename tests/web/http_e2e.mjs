@@ -5,7 +5,8 @@
 // (.., hidden files, other npm packages) are 404; a malformed request gets 400 and imud carries on;
 // other methods 405; /ws streams the client protocol (VERSION, DEVICES, WATCH, then ATT of the one
 // device asked for, at the rate asked for, the same values as the TCP stream); a browser that stops
-// reading loses only its own messages: the TCP client keeps receiving every estimate.
+// reading loses only its own messages: the TCP client keeps receiving every estimate; a live display
+// beyond http.max_browsers is answered 503.
 
 import assert from "node:assert/strict";
 import crypto from "node:crypto";
@@ -205,9 +206,38 @@ async function main() {
 
     const stopped = await imud.stop();
     assert.equal(stopped.code, 0, "imud exits cleanly");
+    await checkBrowserLimit();
     log("http e2e: all checks passed");
   } finally {
     tcp.close();
+    await imud.stop().catch(() => {});
+  }
+}
+
+/// More live displays than http.max_browsers: the next upgrade is answered 503 and closed, the open
+/// ones stream on.
+async function checkBrowserLimit() {
+  const httpPort = await freePort(), tcpPort = await freePort();
+  const config = path.join(outDir, "limit.toml");
+  fs.writeFileSync(config, "[http]\nmax_browsers = 2\n");
+  const imud = new Imud(args.imud, ["--config", config, "--device", "sim:wobble", "--listen", `127.0.0.1:${tcpPort}`,
+    "--http", `127.0.0.1:${httpPort}`], path.join(outDir, "limit.log"));
+  try {
+    await imud.ready();
+    const a = new RawWebSocket(httpPort), b = new RawWebSocket(httpPort);
+    await waitFor("two displays open", () => a.objects().some((o) => o.class === "VERSION") &&
+                                           b.objects().some((o) => o.class === "VERSION"), 5000);
+    const third = await rawExchange(httpPort, "GET /ws HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\n" +
+      "Connection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n");
+    assert.equal(statusOf(third), 503, third.slice(0, 80));
+    assert.ok(third.includes("too many live displays"), third);
+    a.send('?WATCH={"enable":true,"json":true};');
+    await waitFor("an open display still streams", () => a.objects().some((o) => o.class === "ATT"), 5000);
+    assert.ok(imud.log().includes("live display refused"), "the refusal is logged");
+    a.close();
+    b.close();
+    log("a third live display with max_browsers = 2: 503; the open ones stream on");
+  } finally {
     await imud.stop().catch(() => {});
   }
 }
