@@ -20,6 +20,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <span>
 #include <sstream>
 #include <thread>
 
@@ -133,22 +134,39 @@ TEST(DeviceFaultsE2e, GarbageFloodIsAbsorbedFramesInItAreStillDecoded) {
 
   // As fast as the pty takes it, for 3 s: 4 KiB of random bytes, then one valid frame. A real
   // UART cannot go faster than its baud rate; a pty has none, so this is more than any device.
+  // When the pty is full the writer waits 0.1 ms rather than spin: the test is about imud's
+  // reading, and a spinning writer would take the core imud's other threads need.
   std::mt19937 rng(5);
-  std::vector<std::uint8_t> garbage(4096);
+  std::vector<std::uint8_t> random_bytes(1 << 20);
+  for (auto& b : random_bytes) b = static_cast<std::uint8_t>(rng());
+  std::size_t random_at = 0;
   long frames_written = 0;
   std::uint64_t bytes_offered = 0;
   const long cpu_before = cpu_ticks(r.imud->pid());
   const auto start = std::chrono::steady_clock::now();
   for (std::int64_t t = kStepNs; std::chrono::steady_clock::now() - start < 3s; t += kStepNs) {
-    for (auto& b : garbage) b = static_cast<std::uint8_t>(rng());
-    device.pty.write(garbage);
-    if (device.send(good_sample(t))) ++frames_written;
+    const std::span<const std::uint8_t> garbage(random_bytes.data() + random_at, 4096);
+    random_at = (random_at + 4099) % (random_bytes.size() - 4096);
+    bool taken = device.pty.write(garbage);
+    if (device.send(good_sample(t)))
+      ++frames_written;
+    else
+      taken = false;
     bytes_offered += garbage.size() + 60;
+    if (!taken) std::this_thread::sleep_for(100us);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const long cpu_used = cpu_ticks(r.imud->pid()) - cpu_before;
-  ASSERT_TRUE(w.wait([&] { return w.att_t_ns["faulty"].size() > 10; }, 30s)) << r.imud->log();
-  std::this_thread::sleep_for(500ms);
+  // Everything the pty took is decoded by now or soon; the steady device streams on after the flood.
+  std::size_t steady_after_flood;
+  {
+    std::lock_guard lock(w.mutex);
+    steady_after_flood = w.att_t_ns["steady"].size();
+  }
+  ASSERT_TRUE(w.wait([&] { return static_cast<long>(w.att_t_ns["faulty"].size()) >= frames_written * 9 / 10; }, 30s))
+      << w.att_t_ns["faulty"].size() << " of " << frames_written << "\n" << r.imud->log();
+  ASSERT_TRUE(w.wait([&] { return w.att_t_ns["steady"].size() > steady_after_flood + 500; }, 30s)) << r.imud->log();
+  std::this_thread::sleep_for(200ms);
   w.stop();
 
   const auto& faulty = w.att_t_ns["faulty"];
@@ -162,7 +180,6 @@ TEST(DeviceFaultsE2e, GarbageFloodIsAbsorbedFramesInItAreStillDecoded) {
   EXPECT_GE(static_cast<long>(faulty.size()), frames_written * 9 / 10);
   EXPECT_EQ(w.bad_lines, 0);
   EXPECT_EQ(gaps_in(w.att_t_ns["steady"]), 0) << "the other device lost reports";
-  EXPECT_GT(w.att_t_ns["steady"].size(), 2500u);
 }
 
 TEST(DeviceFaultsE2e, UnpluggedAndPluggedBackManyTimesEachIsAnnouncedTimeGoesOn) {

@@ -22,6 +22,18 @@ namespace imud::e2e {
 namespace {
 
 constexpr int kMaxClients = 24;
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
 constexpr int kMaxBadRequests = 8;
 
 int connect_raw(std::uint16_t port) {
@@ -238,8 +250,12 @@ TEST(HostileClientsE2e, EveryoneElseKeepsFullRateAndEachCaseIsCounted) {
               good_atts.load(), good_gaps.load(), rss_before_kib, rss_after_kib);
   EXPECT_GT(good_atts.load(), atts_after_storm + 400);
   EXPECT_EQ(good_gaps.load(), 0) << "the ordinary client lost reports";
-  // 8 MiB of one line and 256 KiB of garbage were sent: none of it may have been kept.
-  EXPECT_LT(rss_after_kib - rss_before_kib, 4 * 1024) << rss_before_kib << " KiB -> " << rss_after_kib << " KiB";
+  // 8 MiB of one line and 256 KiB of garbage were sent: none of it may have been kept. (Not under
+  // AddressSanitizer, whose quarantine keeps freed memory resident by design, up to 256 MiB; its
+  // leak check at exit stands in for this there.)
+  if (!kAddressSanitizer) {
+    EXPECT_LT(rss_after_kib - rss_before_kib, 4 * 1024) << rss_before_kib << " KiB -> " << rss_after_kib << " KiB";
+  }
 
   Client observer(r.port);
   observer.send("?STATS;\n");
