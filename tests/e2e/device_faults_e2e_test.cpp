@@ -35,8 +35,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::int64_t kStepNs = 5'000'000;  // the faulty device's 200 Hz
 
 /// imud with two devices: "faulty" on the serial port `link`, "steady" replaying a looping 1 kHz file.
+/// The watching client is the test's instrument, not a client under test: a deep queue lets it fall
+/// behind for a while (a sanitizer build parsing every line on a busy machine) without being dropped.
 Running start_two_devices(const std::string& tag, const std::string& link) {
   return Running(tag, {"--config", "@DIR@/imud.toml"},
+                 "[clients]\nqueue_limit = 200000\n"
                  "[[device]]\nuri = \"serial:" + link + "?protocol=mavlink\"\nname = \"faulty\"\n" +
                      "[[device]]\nuri = \"replay:@DIR@/motion.csv?loop=1\"\nname = \"steady\"\n");
 }
