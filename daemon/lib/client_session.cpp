@@ -81,7 +81,8 @@ void ClientSession::handle_request(const std::string& text) {
   if (r.kind == Request::Kind::error) {
     server_.bad_request(*this, r.error);
     if (++bad_requests_in_a_row_ >= server_.options().max_bad_requests) {
-      send(error_object("too many bad requests in a row; closing"));
+      // Closed at once: a last ERROR queued now would be cut off by the close, and each bad
+      // request before this one had its own.
       server_.session_closed(shared_from_this(), CloseReason::bad_requests);
       return;
     }
@@ -147,7 +148,7 @@ void ClientSession::send(const json& object) {
 bool ClientSession::enqueue(std::shared_ptr<const std::string> line) {
   if (closed_) return false;
   if (!line) return true;
-  if (queue_.size() >= server_.queue_limit()) {
+  if (queue_.size() >= server_.options().client_queue_limit) {
     server_.session_closed(shared_from_this(), CloseReason::slow);
     return false;
   }

@@ -79,14 +79,8 @@ void DeviceRecorder::flush() {
   if (raw_ && std::fflush(raw_.get()) != 0) fail("writing raw.bin failed");
 }
 
-bool DeviceRecorder::failed() const {
-  std::lock_guard lock(mutex_);
-  return failed_;
-}
-
 void DeviceRecorder::fail(const std::string& what) {
   const int error = errno;
-  failed_ = true;
   record_log()->error("record: {}: {}: {}; recording of this device stopped (what was written before is kept), "
                       "it goes on streaming",
                       directory_, what, error != 0 ? std::strerror(error) : "unknown error");

@@ -48,18 +48,15 @@ class DeviceRecorder {
   void close();
 
   const std::string& directory() const { return directory_; }
-  /// True once a write failed and the recording was stopped.
-  bool failed() const;
 
  private:
-  mutable std::mutex mutex_;
+  std::mutex mutex_;
   std::string directory_;
   std::string uri_;
   std::unique_ptr<formats::EurocCsvWriter> samples_;
   std::unique_ptr<formats::TumWriter> estimates_;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> raw_{nullptr, &std::fclose};
   std::vector<std::uint8_t> raw_record_;  // one record, reused
-  bool failed_ = false;
 
   /// Stops recording after a failed write (mutex_ held); `what` and errno say why.
   void fail(const std::string& what);

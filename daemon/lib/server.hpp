@@ -85,7 +85,6 @@ class Server {
   /// Per device, its latest report with an estimate (for POLL).
   const std::vector<std::optional<Report>>& latest_reports() const { return latest_; }
   const ServerOptions& options() const { return options_; }
-  std::size_t queue_limit() const { return options_.client_queue_limit; }
   void session_closed(const std::shared_ptr<ClientSession>& session, CloseReason reason);
   /// A request answered with ERROR: counted, and logged within the budget.
   void bad_request(const ClientSession& session, const std::string& error);

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -234,13 +235,14 @@ TEST(HostileClientsE2e, EveryoneElseKeepsFullRateAndEachCaseIsCounted) {
   EXPECT_NE(refused_text.find("too many clients"), std::string::npos) << refused_text;
   for (int fd : fillers) ::close(fd);
 
-  // The quiet one is still connected: nothing to read, no hang-up.
+  // The quiet one is still connected: its banner, then nothing, and no hang-up (recv 0).
   {
-    pollfd p{silent, POLLIN, 0};
-    ASSERT_GE(::poll(&p, 1, 0), 0);
-    char c;
-    const bool banner_or_nothing = !(p.revents & POLLIN) || ::recv(silent, &c, 1, MSG_DONTWAIT) > 0;
-    EXPECT_TRUE(banner_or_nothing);
+    char chunk[4096];
+    ssize_t n;
+    std::string got;
+    while ((n = ::recv(silent, chunk, sizeof chunk, MSG_DONTWAIT)) > 0) got.append(chunk, static_cast<std::size_t>(n));
+    EXPECT_TRUE(n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) << "the silent client was closed: " << got;
+    EXPECT_EQ(count_of(got, "\"class\":\"VERSION\""), 1) << got;
   }
 
   EXPECT_TRUE(r.imud->wait_for_log("dropped: not reading", 60s));
