@@ -15,8 +15,11 @@ namespace {
 using e2e::json;
 
 /// imud with two simulated devices at 200 Hz, publishing to `broker_uri` as host "testhost".
+/// The tests' TCP clients are instruments: a deep queue lets one sit unread while a test waits on
+/// the broker (seconds in a sanitizer build on a busy machine) without being dropped as slow.
 std::string imud_config(const std::string& broker_uri, const std::string& extra_mqtt = {}) {
   return "listen = \"127.0.0.1:0\"\n"
+         "[clients]\nqueue_limit = 200000\n"
          "[mqtt]\n"
          "broker = \"" + broker_uri + "\"\n"
          "hostname = \"testhost\"\n"
@@ -198,11 +201,13 @@ TEST(ImudMqtt, AStalledBrokerCostsDroppedMessagesNotTcpOutput) {
   std::string config = imud_config(broker.uri("t"), "imu = true\nqueue_limit = 64\n");
   for (std::size_t at; (at = config.find("rate=200")) != std::string::npos;) config.replace(at, 8, "rate=1000");
   Imud imud(dir, config);
-  auto client = watching(imud.port);
   {
     MqttSubscriber sub(broker.port(), "t/#");
     ASSERT_TRUE(sub.wait_for([](const auto& all) { return count_on(all, kTable) > 10; })) << imud.process->log();
   }
+  // Connected only now, and read from at once: a client left unread while the subscriber waits
+  // (seconds in a sanitizer build on a busy machine) is rightly dropped as slow.
+  auto client = watching(imud.port);
   broker.signal(SIGSTOP);
   // While imud's queue overflows, its TCP client keeps getting every estimate in time.
   const auto give_up = std::chrono::steady_clock::now() + 30s;
