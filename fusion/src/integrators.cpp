@@ -23,33 +23,6 @@ std::string_view integrator_name(IntegratorKind kind) {
 std::array<std::string_view, 3> integrator_names() { return {"euler", "exponential", "coning"}; }
 
 namespace {
-// The body of exp_rotation_vector_fast, inlined into the integrators (a call there costs as much
-// as the series).
-inline Quat exp_small_step(const Vec3& v) {
-  const double theta2 = v.squaredNorm();
-  double c;  // cos(θ/2)
-  double s;  // sin(θ/2) / θ
-  if (theta2 < 1e-2) {
-    // h = θ/2 < 0.05: Taylor series of cos h and sin(h)/(2h) up to h⁸; the first term left out is
-    // below h¹⁰/10! ≈ 3e-20, under double rounding. The coefficients are multiplied, not divided:
-    // a chain of divisions would dominate the step's latency.
-    constexpr double c2 = -1.0 / 2.0, c4 = 1.0 / 24.0, c6 = -1.0 / 720.0, c8 = 1.0 / 40320.0;
-    constexpr double s2 = -1.0 / 6.0, s4 = 1.0 / 120.0, s6 = -1.0 / 5040.0, s8 = 1.0 / 362880.0;
-    const double h2 = 0.25 * theta2;
-    c = 1.0 + h2 * (c2 + h2 * (c4 + h2 * (c6 + h2 * c8)));
-    s = 0.5 * (1.0 + h2 * (s2 + h2 * (s4 + h2 * (s6 + h2 * s8))));
-  } else {
-    const double theta = std::sqrt(theta2);
-    c = std::cos(0.5 * theta);
-    s = std::sin(0.5 * theta) / theta;
-  }
-  return Quat(c, s * v.x(), s * v.y(), s * v.z());
-}
-}  // namespace
-
-Quat exp_rotation_vector_fast(const Vec3& v) { return exp_small_step(v); }
-
-namespace {
 // 1/‖q‖ for ‖q‖² = n2 of a quaternion that should be unit. A product of unit quaternions is unit to a
 // few ulp, so n2 = 1 + e with tiny e, and 1/√(1 + e) = 1 − e/2 + 3e²/8 − …: for |e| < 1e-8 the first
 // two terms are exact to below 4e-17, without a square root and a division.
@@ -98,13 +71,13 @@ Quat integrate_euler(const Quat& q, const Vec3& w, double dt_s) {
 }
 
 Quat integrate_exponential(const Quat& q, const Vec3& w, double dt_s) {
-  return unit_product(q, exp_small_step(w * dt_s));
+  return unit_product(q, exp_rotation_vector_fast(w * dt_s));
 }
 
 namespace {
 inline Quat coning_step(const Quat& q, const Vec3& w0, const Vec3& w1, double dt_s) {
   const Vec3 phi = (0.5 * dt_s) * (w0 + w1) + (dt_s * dt_s * (1.0 / 12.0)) * w0.cross(w1);
-  return unit_product(q, exp_small_step(phi));
+  return unit_product(q, exp_rotation_vector_fast(phi));
 }
 }  // namespace
 

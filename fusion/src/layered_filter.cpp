@@ -7,6 +7,24 @@
 
 namespace imud::fusion {
 
+namespace {
+// Hamilton products with a factor known to have zero components, written out: Eigen's general
+// product does 16 multiplies and cannot know that a tilt correction has no z part or that the
+// heading layer turns about z only.
+
+/// c ⊗ q for c = (w, x, y, 0): a rotation about a horizontal axis.
+inline Quat horizontal_times(double cw, double cx, double cy, const Quat& q) {
+  return Quat(cw * q.w() - cx * q.x() - cy * q.y(), cw * q.x() + cx * q.w() + cy * q.z(),
+              cw * q.y() - cx * q.z() + cy * q.w(), cw * q.z() + cx * q.y() - cy * q.x());
+}
+
+/// h ⊗ q for h = (w, 0, 0, z): a rotation about the vertical.
+inline Quat vertical_times(const Quat& h, const Quat& q) {
+  return Quat(h.w() * q.w() - h.z() * q.z(), h.w() * q.x() - h.z() * q.y(),
+              h.w() * q.y() + h.z() * q.x(), h.w() * q.z() + h.z() * q.w());
+}
+}  // namespace
+
 LayeredFilter::LayeredFilter(const LayeredParams& params)
     : params_(params), bias_(params.bias), mag_detector_(params.mag), integrator_(params.integrator) {}
 
@@ -74,9 +92,11 @@ void LayeredFilter::update_coefficients(double dt_s) {
 std::optional<Eigen::Vector2d> LayeredFilter::correct_tilt(const Vec3& accel, double dt_s) {
   const Vec3 accel_inertial = q_inertial_body_ * accel;
   const Vec3& lp = accel_lp_.update(accel_inertial, dt_s, params_.accel_tau_s, accel_coeffs_);
-  Vec3 up = q_tilt_ * lp;
-  const double n2 = up.squaredNorm();
+  // ‖q_tilt lp‖ = ‖lp‖: the norm is taken before the rotation, beside it rather than after it on
+  // the chain from one q_tilt to the next.
+  const double n2 = lp.squaredNorm();
   if (!(n2 > 0.0)) return std::nullopt;
+  Vec3 up = q_tilt_ * lp;
   // 1/‖lp‖ by one Newton step r ← r (3 − n² r²)/2 from the previous sample's value: the low-passed
   // norm barely moves between samples, and the step's relative error is 1.5 ε² for a start ε off.
   // Exact (a sqrt and a division) when the start is not close.
@@ -91,18 +111,16 @@ std::optional<Eigen::Vector2d> LayeredFilter::correct_tilt(const Vec3& accel, do
   // With s² = u_x² + u_y² = sin²θ, w = √(1 − s²/4 − …); in the steady state s² is tiny and the
   // series w ≈ 1 − s²/8, 1/(2w) ≈ (1 + s²/8)/2 (unit to O(s⁴ ≈ 1e-16)) saves a sqrt and a division.
   const double s2 = up.x() * up.x() + up.y() * up.y();
-  Quat correction;
+  // correction is unit by construction (w² + (u_x² + u_y²)/(4w²) = 1 for a unit `up`).
   if (s2 < 1e-8 && up.z() > 0.0) {
     const double h = 0.5 * (1.0 + 0.125 * s2);
-    correction = Quat(1.0 - 0.125 * s2, up.y() * h, -up.x() * h, 0.0);
+    q_tilt_ = horizontal_times(1.0 - 0.125 * s2, up.y() * h, -up.x() * h, q_tilt_);
   } else if (const double w = std::sqrt(0.5 * (1.0 + up.z())); w > 1e-6) {
     const double h = 0.5 / w;
-    correction = Quat(w, up.y() * h, -up.x() * h, 0.0);
+    q_tilt_ = horizontal_times(w, up.y() * h, -up.x() * h, q_tilt_);
   } else {
-    correction = Quat(0.0, 1.0, 0.0, 0.0);  // upside down: any horizontal axis will do
+    q_tilt_ = horizontal_times(0.0, 1.0, 0.0, q_tilt_);  // upside down: any horizontal axis will do
   }
-  // correction is unit by construction (w² + (u_x² + u_y²)/(4w²) = 1 for a unit `up`).
-  q_tilt_ = correction * q_tilt_;
   // sin θ · axis: the rotation vector for the small steps that matter to the bias.
   return Eigen::Vector2d(up.y(), -up.x());
 }
@@ -259,7 +277,7 @@ void LayeredFilter::update(const FilterStep& step) {
     }
   }
 
-  q_world_body_ = q_heading_ * q6;
+  q_world_body_ = vertical_times(q_heading_, q6);
   if (params_.output_lead_s) {
     const Vec3 omega = step.omega_body_rad_s - bias_.bias_rad_s();
     q_world_body_ = (q_world_body_ * exp_rotation_vector_fast(omega * *params_.output_lead_s)).normalized();

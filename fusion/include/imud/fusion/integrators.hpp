@@ -15,6 +15,7 @@
 #include "imud/fusion/rotation.hpp"
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string_view>
 
@@ -28,8 +29,28 @@ std::string_view integrator_name(IntegratorKind kind);
 std::array<std::string_view, 3> integrator_names();
 
 /// exp([0, v/2]) for a rotation vector v (rad), as a unit quaternion. Uses a series with no
-/// trigonometry for ‖v‖ < 0.1 rad (exact to double rounding there), sin/cos above.
-Quat exp_rotation_vector_fast(const Vec3& rotvec_rad);
+/// trigonometry for ‖v‖ < 0.1 rad (exact to double rounding there), sin/cos above. Inline: it is
+/// on every filter's per-sample path, where a call costs as much as the series.
+inline Quat exp_rotation_vector_fast(const Vec3& v) {
+  const double theta2 = v.squaredNorm();
+  double c;  // cos(θ/2)
+  double s;  // sin(θ/2) / θ
+  if (theta2 < 1e-2) {
+    // h = θ/2 < 0.05: Taylor series of cos h and sin(h)/(2h) up to h⁸; the first term left out is
+    // below h¹⁰/10! ≈ 3e-20, under double rounding. The coefficients are multiplied, not divided:
+    // a chain of divisions would dominate the step's latency.
+    constexpr double c2 = -1.0 / 2.0, c4 = 1.0 / 24.0, c6 = -1.0 / 720.0, c8 = 1.0 / 40320.0;
+    constexpr double s2 = -1.0 / 6.0, s4 = 1.0 / 120.0, s6 = -1.0 / 5040.0, s8 = 1.0 / 362880.0;
+    const double h2 = 0.25 * theta2;
+    c = 1.0 + h2 * (c2 + h2 * (c4 + h2 * (c6 + h2 * c8)));
+    s = 0.5 * (1.0 + h2 * (s2 + h2 * (s4 + h2 * (s6 + h2 * s8))));
+  } else {
+    const double theta = std::sqrt(theta2);
+    c = std::cos(0.5 * theta);
+    s = std::sin(0.5 * theta) / theta;
+  }
+  return Quat(c, s * v.x(), s * v.y(), s * v.z());
+}
 
 /// One step of each method; dt_s ≥ 0. Every result is normalized.
 Quat integrate_euler(const Quat& q_world_body, const Vec3& omega_body_rad_s, double dt_s);
