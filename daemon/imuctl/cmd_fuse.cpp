@@ -37,6 +37,7 @@ struct FuseOptions {
   std::optional<double> integral_gain;
   std::optional<double> accel_rejection;
   std::optional<double> accel_lowpass;
+  double latency_s = 0.0;
 };
 
 /// "w,x,y,z" → quaternion (normalized); nullopt when malformed or zero.
@@ -93,6 +94,13 @@ int run_fuse(const FuseOptions& o) {
   if (o.accel_lowpass) {
     if (*o.accel_lowpass > 0) config.complementary.accel_lowpass_tau_s = *o.accel_lowpass;
     else config.complementary.accel_lowpass_tau_s.reset();
+  }
+  if (o.latency_s > 0) {
+    if (o.filter != "layered") {
+      logger()->error("--latency is a setting of the layered filter, not of '{}'", o.filter);
+      return 2;
+    }
+    config.layered.output_lead_s = o.latency_s;
   }
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -175,6 +183,11 @@ void add_fuse_command(CLI::App& app) {
                   "complementary: reject |‖a‖ − g| above this [m/s^2]; 0: never reject");
   cmd->add_option("--accel-lowpass", opts->accel_lowpass,
                   "complementary: world-frame accelerometer low-pass [s]; 0: off");
+  cmd->add_option("--latency", opts->latency_s,
+                  "layered: the sensor's readings lag the motion by this much [s]; the published "
+                  "orientation is predicted ahead by it with the current rate; 0: off")
+      ->check(CLI::Range(0.0, fusion::kMaxLatency_s))
+      ->capture_default_str();
   cmd->callback([opts] {
     try {
       exit_code() = run_fuse(*opts);

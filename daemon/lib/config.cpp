@@ -95,7 +95,7 @@ class Reader {
   DeviceConfig device(const toml::table& t, const std::string& p) const {
     check_keys(t, p, {"uri", "name", "filter", "integrator", "axis_remap", "initial_q_world_body", "gap_threshold_s",
                       "startup_s", "gyro_range_rad_s", "accel_range_m_s2", "mag_range_uT", "complementary", "rest",
-                      "gyro_bias"});
+                      "gyro_bias", "latency_s"});
     DeviceConfig d;
     auto& tc = d.tracker;
     const auto* uri = t.get("uri");
@@ -139,6 +139,12 @@ class Reader {
       if (k == "gyro_range_rad_s") tc.gyro_range_rad_s = number(n, key, 0, false);
       if (k == "accel_range_m_s2") tc.accel_range_m_s2 = number(n, key, 0, false);
       if (k == "mag_range_uT") tc.mag_range_uT = number(n, key, 0, false);
+      if (k == "latency_s") {
+        const double latency_s = number(n, key, 0);
+        if (latency_s > fusion::kMaxLatency_s)
+          fail(n.source(), key, "must be at most " + std::to_string(fusion::kMaxLatency_s) + " s");
+        if (latency_s > 0) tc.layered.output_lead_s = latency_s;
+      }
       if (k == "complementary") complementary(table(n, key), key + ".", tc.complementary);
       if (k == "rest") {
         const auto& r = table(n, key);
@@ -159,6 +165,8 @@ class Reader {
         if (const auto* tau = b.get("tau_s")) tc.gyro_bias.tau_s = number(*tau, key + ".tau_s", 0, false);
       }
     }
+    if (tc.layered.output_lead_s && tc.filter != "layered")
+      fail(t.get("latency_s")->source(), p + "latency_s", "is a setting of the layered filter, not of '" + tc.filter + "'");
     tc.complementary.integrator = tc.integrator;
     return d;
   }

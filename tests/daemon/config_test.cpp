@@ -99,6 +99,23 @@ TEST(Config, ClientLimitsAreReadAndChecked) {
             std::string::npos);
 }
 
+TEST(Config, LatencyIsALayeredFilterSettingWithABound) {
+  const DaemonConfig c = parse_config("[[device]]\nuri = \"sim:a\"\nlatency_s = 0.00175\n"
+                                      "[[device]]\nuri = \"sim:b\"\nlatency_s = 0\n", "imud.toml");
+  ASSERT_EQ(c.devices.size(), 2u);
+  ASSERT_TRUE(c.devices[0].tracker.layered.output_lead_s);
+  EXPECT_DOUBLE_EQ(*c.devices[0].tracker.layered.output_lead_s, 0.00175);
+  EXPECT_FALSE(c.devices[1].tracker.layered.output_lead_s);  // 0: off
+  EXPECT_NE(error_of("[[device]]\nuri = \"sim:x\"\nlatency_s = -0.001\n")
+                .find("imud.toml:3:13: device[0].latency_s: must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(error_of("[[device]]\nuri = \"sim:x\"\nlatency_s = 0.5\n").find("device[0].latency_s: must be at most"),
+            std::string::npos);
+  EXPECT_NE(error_of("[[device]]\nuri = \"sim:x\"\nlatency_s = 0.002\nfilter = \"gyro\"\n")
+                .find("device[0].latency_s: is a setting of the layered filter, not of 'gyro'"),
+            std::string::npos);
+}
+
 TEST(Config, MissingFileSaysSo) {
   try {
     load_config_file("/nonexistent/imud.toml");

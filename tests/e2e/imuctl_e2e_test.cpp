@@ -1,8 +1,10 @@
 // imuctl's client commands against the real imud: `dump` prints the JSON stream and `-n N` stops
 // after N objects; `watch`, run in a tmux pane, shows the device and its quaternion, and reconnects
-// when imud restarts.
+// when imud restarts. And `fuse --latency`, which needs no daemon.
 
 #include "imud_process.hpp"
+
+#include "imud/formats/tum_trajectory.hpp"
 
 #include <gtest/gtest.h>
 
@@ -51,6 +53,44 @@ TEST(ImuctlE2e, DumpPrintsJsonLinesAndStopsAfterN) {
     EXPECT_EQ(classes[i], "ATT") << lines[i];
     EXPECT_TRUE(json::parse(lines[i]).contains("imud_t_in_ns")) << lines[i];
   }
+}
+
+TEST(ImuctlE2e, FuseLatencyPredictsTheOrientationAheadByTheRate) {
+  // A turn about the vertical at a constant 1 rad/s, 200 Hz, gravity along body z throughout: the
+  // layered filter's estimate is then the integrated turn, and with a latency of τ the published
+  // orientation must be that estimate turned a further ω τ = 0.02 rad about body z.
+  ScratchDir dir("fuse_latency");
+  std::ostringstream csv;
+  csv << "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+         "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n";
+  for (int i = 0; i < 800; ++i) csv << i * 5'000'000LL << ",0,0,1,0,0,9.81\n";
+  write_text(dir.file("turn.csv"), csv.str());
+  const auto fuse = [&](const std::vector<std::string>& extra, const std::string& out) {
+    std::vector<std::string> args{"fuse", dir.file("turn.csv"), "--out", dir.file(out)};
+    args.insert(args.end(), extra.begin(), extra.end());
+    ImudProcess p(imuctl_binary(), args, dir.file(out + ".log"));
+    return p.wait_exit(60s);
+  };
+  ASSERT_EQ(fuse({}, "plain.tum"), 0) << read_text(dir.file("plain.tum.log"));
+  ASSERT_EQ(fuse({"--latency", "0.02"}, "ahead.tum"), 0) << read_text(dir.file("ahead.tum.log"));
+  const auto plain = formats::read_tum_file(dir.file("plain.tum"));
+  const auto ahead = formats::read_tum_file(dir.file("ahead.tum"));
+  ASSERT_EQ(plain.size(), 800u);
+  ASSERT_EQ(ahead.size(), plain.size());
+  for (std::size_t k = 0; k < plain.size(); k += 50) {
+    ASSERT_EQ(ahead[k].timestamp_ns, plain[k].timestamp_ns);
+    const fusion::Quat step = plain[k].q_world_body.conjugate() * ahead[k].q_world_body;
+    const Eigen::AngleAxisd turn(step);
+    EXPECT_NEAR(turn.angle(), 0.02, 1e-4) << k;
+    EXPECT_GT(std::abs(turn.axis().z()), 1.0 - 1e-6) << k;
+    EXPECT_GT(turn.axis().z() * turn.angle(), 0.0) << k;  // ahead, not behind
+  }
+
+  // Out of range, or for a filter without it: refused before anything is read.
+  EXPECT_NE(fuse({"--latency", "-0.001"}, "bad.tum"), 0);
+  EXPECT_NE(fuse({"--latency", "0.5"}, "bad.tum"), 0);
+  EXPECT_EQ(fuse({"--latency", "0.01", "--filter", "gyro"}, "gyro.tum"), 2);
+  EXPECT_NE(read_text(dir.file("gyro.tum.log")).find("--latency is a setting of the layered filter"), std::string::npos);
 }
 
 /// A private tmux server (its own socket), killed at the end.

@@ -35,6 +35,10 @@
 
 namespace imud::fusion {
 
+/// The longest sensor latency the layered filter compensates (output_lead_s) [s]: a prediction
+/// with the current rate is good for milliseconds, not for a tenth of a second.
+inline constexpr double kMaxLatency_s = 0.05;
+
 struct LayeredParams {
   /// Time constant of the accelerometer low-pass in the inertial frame [s]; default 3; range > 0.
   double accel_tau_s = 3.0;
@@ -73,9 +77,10 @@ struct LayeredParams {
   /// Latency compensation [s]: the published orientation is predicted this far ahead with the
   /// current rate, q ⊗ exp(ω τ), for a gyro whose readings lag the motion (group delay of its
   /// internal filter, transport). The filter's own state is not predicted. Off by default: it is
-  /// a property of the sensor and its clock, to be measured per device. BROAD's IMU behaves as if
-  /// its readings lagged the optical reference by about half a sample beyond the interval-mean
-  /// reading (1.75 ms at 285.7 Hz lowers the mean inclination RMSE from 0.64° to 0.46°).
+  /// a property of the sensor and its clock, to be measured per device (a device's `latency_s`,
+  /// `imuctl fuse --latency`); at most kMaxLatency_s. BROAD's IMU behaves as if its readings lagged
+  /// the optical reference by about half a sample beyond the interval-mean reading (1.75 ms at
+  /// 285.7 Hz lowers the mean inclination RMSE from 0.64° to 0.46°).
   std::optional<double> output_lead_s;
   /// Strapdown method of the inertial layer when rates_are_interval_means is false.
   IntegratorKind integrator = IntegratorKind::coning;
