@@ -226,7 +226,18 @@ void LayeredFilter::update(const FilterStep& step) {
   status_ = 0;
   const double dt = step.dt_s;
   update_coefficients(dt);
-  propagate(step.omega_body_rad_s - bias_.bias_rad_s(), dt);
+  const Vec3 omega_rad_s = step.omega_body_rad_s - bias_.bias_rad_s();
+  propagate(omega_rad_s, dt);
+  // Interval-mean readings of the accelerometer and magnetometer belong to the middle of the gyro
+  // interval that just ended (LayeredParams::midpoint_readings): they are turned back by half the
+  // step, exp(−ω Δt/2), to second order, v + θ × v + ½ θ × (θ × v) with θ = −ω Δt/2 (|θ| < 0.05
+  // rad below 25 rad/s at 250 Hz, where the first term left out is below 3e-5 of |v|).
+  const bool to_midpoint = params_.midpoint_readings && params_.rates_are_interval_means && dt > 0.0;
+  const Vec3 theta_rad = (-0.5 * dt) * omega_rad_s;
+  const auto at_midpoint = [&theta_rad](const Vec3& v) -> Vec3 {
+    const Vec3 t = theta_rad.cross(v);
+    return v + t + 0.5 * theta_rad.cross(t);
+  };
   if (!has_gyro_lp_) {
     gyro_lp_rad_s_ = step.omega_body_rad_s;
     has_gyro_lp_ = true;
@@ -235,7 +246,8 @@ void LayeredFilter::update(const FilterStep& step) {
   }
 
   std::optional<Eigen::Vector2d> tilt_rad;
-  if (step.accel_m_s2) tilt_rad = correct_tilt(*step.accel_m_s2, dt);
+  if (step.accel_m_s2)
+    tilt_rad = correct_tilt(to_midpoint ? at_midpoint(*step.accel_m_s2) : *step.accel_m_s2, dt);
   else status_ |= kStatusAccelRejected;
   const Quat q6 = q_tilt_ * q_inertial_body_;
   // The heading layer runs once per heading_period_s (its time constant is seconds; the field
@@ -252,7 +264,7 @@ void LayeredFilter::update(const FilterStep& step) {
         cached_heading_dt_s_ = dt_heading;
         mag_gain_ = -std::expm1(-dt_heading / params_.mag_tau_s);
       }
-      heading_rad = correct_heading(*step.mag_uT, q6, dt_heading);
+      heading_rad = correct_heading(to_midpoint ? at_midpoint(*step.mag_uT) : *step.mag_uT, q6, dt_heading);
       last_heading_steady_ = heading_rad.has_value();
     } else if (mag_detector_.disturbed()) {
       status_ |= kStatusMagDisturbed;
@@ -279,8 +291,7 @@ void LayeredFilter::update(const FilterStep& step) {
 
   q_world_body_ = vertical_times(q_heading_, q6);
   if (params_.output_lead_s) {
-    const Vec3 omega = step.omega_body_rad_s - bias_.bias_rad_s();
-    q_world_body_ = (q_world_body_ * exp_rotation_vector_fast(omega * *params_.output_lead_s)).normalized();
+    q_world_body_ = (q_world_body_ * exp_rotation_vector_fast(omega_rad_s * *params_.output_lead_s)).normalized();
   }
   // Start-up lasts while the accelerometer low-pass is still averaging (a device without an
   // accelerometer has no tilt start-up to wait for).

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -202,6 +203,46 @@ TEST(LayeredFilter, GyroAloneIsExactStrapdown) {
   EXPECT_LT(angle_between(f.q_world_body(), expected), 1e-9);
   EXPECT_NE(f.status() & kStatusAccelRejected, 0u);
   EXPECT_EQ(f.status() & kStatusInitializing, 0u);  // no accelerometer: no tilt start-up to wait for
+}
+
+/// The largest inclination error over the last `score_s` of a steady turn about world x at
+/// `rate_rad_s`, every reading the exact mean over its interval (the gyro's is the rate itself; the
+/// accelerometer's, gravity g (0, sin φ, cos φ) in the body at turn angle φ, averages to
+/// g (0, (cos φ0 − cos φ1), (sin φ1 − sin φ0)) / (φ1 − φ0)).
+double steady_turn_inclination_error_rad(const LayeredParams& p, double rate_rad_s, double dt_s, double duration_s,
+                                         double score_s) {
+  LayeredFilter f(p);
+  f.initialize(Quat::Identity());
+  FilterStep step;
+  step.omega_body_rad_s = Vec3(rate_rad_s, 0.0, 0.0);
+  step.dt_s = 0.0;
+  f.update(step);
+  step.dt_s = dt_s;
+  double worst = 0.0;
+  const int n = static_cast<int>(std::lround(duration_s / dt_s));
+  for (int k = 1; k <= n; ++k) {
+    const double phi0 = rate_rad_s * (k - 1) * dt_s, phi1 = rate_rad_s * k * dt_s;
+    const Vec3 a = (kStandardGravity_m_s2 / (phi1 - phi0)) *
+                   Vec3(0.0, std::cos(phi0) - std::cos(phi1), std::sin(phi1) - std::sin(phi0));
+    step.accel_m_s2 = &a;
+    f.update(step);
+    if (k * dt_s > duration_s - score_s) {
+      const Quat q_true = from_axis_angle(Vec3::UnitX(), phi1);
+      worst = std::max(worst, orientation_error(f.q_world_body(), q_true).inclination_rad);
+    }
+  }
+  return worst;
+}
+
+TEST(LayeredFilter, ReadingsThatAreIntervalMeansAreTakenAtTheIntervalsMiddle) {
+  // 3 rad/s at 100 Hz: a reading at the end of its interval would be ω Δt / 2 = 0.015 rad off, and
+  // under a steady turn the accelerometer low-pass keeps that offset as a tilt error.
+  LayeredParams at_end;
+  at_end.midpoint_readings = false;
+  const double middle_rad = steady_turn_inclination_error_rad(LayeredParams{}, 3.0, 0.01, 30.0, 10.0);
+  const double end_rad = steady_turn_inclination_error_rad(at_end, 3.0, 0.01, 30.0, 10.0);
+  EXPECT_LT(middle_rad, 0.01 * kDeg);
+  EXPECT_NEAR(end_rad, 0.015, 0.003);
 }
 
 TEST(LayeredFilter, LatencyCompensationPredictsWithTheCurrentRate) {

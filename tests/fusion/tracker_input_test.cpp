@@ -159,9 +159,13 @@ TEST(TrackerInput, SaturationIsFlaggedAndSaturatedAccelIsNotUsed) {
   const auto g = t.update(still(kStep, Vec3(10.0, 0, 0)));
   ASSERT_TRUE(g.has_value());
   EXPECT_TRUE(g->status & kStatusSaturated);
-  // The saturated gyro is integrated as measured: the trapezoid of 0 and 10 rad/s over 10 ms is
-  // 0.05 rad (the gravity correction starts from zero error at identity).
-  EXPECT_NEAR(angle_deg(g->q_world_body, Quat::Identity()), 0.05 * 180 / 3.14159265358979, 1e-9);
+  // The saturated gyro is integrated as measured: 10 rad/s over the 10 ms interval is 0.1 rad. The
+  // tilt layer, still averaging at start-up, takes back the mean of the two accelerometer readings'
+  // tilts in the inertial frame: 0 and 0.05 rad (the second reading, gravity along body z, is seen
+  // at the interval's middle, turned by half the step), so 0.025 rad, which leaves 0.075 rad; to
+  // the third-order term of that half-step turn, which is taken to second order: (0.05 rad)³/3.
+  EXPECT_NEAR(angle_deg(g->q_world_body, Quat::Identity()), 0.075 * 180 / 3.14159265358979,
+              0.05 * 0.05 * 0.05 / 3 * 180 / 3.14159265358979);
   ImuSample s = still(2 * kStep);
   s.accel_m_s2 = Vec3(0, 0, 16.0);
   const auto a = t.update(s);

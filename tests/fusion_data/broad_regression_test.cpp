@@ -157,15 +157,15 @@ struct LayeredExpectation {
 };
 
 constexpr LayeredExpectation kLayered[] = {
-    {"02_undisturbed_slow_rotation_B", 1.370, 1.312, 0.395, 0.395, 1.38},
-    {"07_undisturbed_fast_rotation_B", 1.521, 1.142, 1.004, 1.004, 1.75},
-    {"09_undisturbed_fast_rotation_with_breaks_B", 1.354, 1.036, 0.871, 0.871, 1.49},
-    {"11_undisturbed_slow_translation_B", 0.884, 0.799, 0.378, 0.378, 0.90},
-    {"16_undisturbed_fast_translation_B", 0.663, 0.423, 0.511, 0.511, 0.74},
-    {"25_disturbed_tapping_B", 1.687, 1.642, 0.385, 0.386, 1.62},
-    {"27_disturbed_phone_vibration_B", 6.802, 6.791, 0.393, 0.394, 6.73},
-    {"30_disturbed_stationary_magnet_C", 2.025, 1.609, 1.228, 1.227, 2.57},
-    {"33_disturbed_attached_magnet_2cm", 1.792, 1.702, 0.563, 0.561, 3.75},
+    {"02_undisturbed_slow_rotation_B", 1.347, 1.289, 0.390, 0.391, 1.38},
+    {"07_undisturbed_fast_rotation_B", 1.567, 1.199, 1.009, 1.009, 1.75},
+    {"09_undisturbed_fast_rotation_with_breaks_B", 1.333, 1.007, 0.875, 0.875, 1.49},
+    {"11_undisturbed_slow_translation_B", 0.889, 0.804, 0.379, 0.379, 0.90},
+    {"16_undisturbed_fast_translation_B", 0.698, 0.461, 0.524, 0.524, 0.74},
+    {"25_disturbed_tapping_B", 1.694, 1.650, 0.385, 0.385, 1.62},
+    {"27_disturbed_phone_vibration_B", 6.811, 6.799, 0.394, 0.394, 6.73},
+    {"30_disturbed_stationary_magnet_C", 2.132, 1.887, 0.991, 0.990, 2.57},
+    {"33_disturbed_attached_magnet_2cm", 1.742, 1.670, 0.494, 0.492, 3.75},
 };
 
 std::vector<StampedOrientation> run_without_mag(const Trial& trial, const TrackerConfig& config) {
@@ -203,10 +203,10 @@ TEST(BroadRegression, LayeredFilterOnAllNineTrials) {
     sum_inclination_6d += s6.inclination_deg;
     ++trials;
   }
-  // Means at the time of writing: 2.011 total, 0.637 inclination (VQF: 2.33, 0.65).
+  // Means at the time of writing: 2.023 total, 0.605 inclination (VQF: 2.33, 0.65).
   EXPECT_LT(sum_total / trials, 2.05);
-  EXPECT_LT(sum_inclination / trials, 0.65);
-  EXPECT_LT(sum_inclination_6d / trials, 0.65);
+  EXPECT_LT(sum_inclination / trials, 0.62);
+  EXPECT_LT(sum_inclination_6d / trials, 0.62);
 }
 
 }  // namespace

@@ -74,6 +74,16 @@ struct LayeredParams {
   /// the fast-rotation inclination error against reading samples as instantaneous rates (trial 07:
   /// 1.64° → 1.0°). false: samples are instantaneous rates, integrated by `integrator`.
   bool rates_are_interval_means = true;
+  /// Where the accelerometer and magnetometer readings are rotated into the inertial frame. true
+  /// (default; only with rates_are_interval_means): at the middle of the gyro interval that ended
+  /// with them, q_inertial_body ⊗ exp(−ω Δt/2). It is the gyro's reading model applied to the other
+  /// two sensors: a reading that is the mean over its interval of a vector fixed in the world is,
+  /// to second order, that vector seen at the interval's middle. Rotated at the interval's end it is
+  /// off by ω Δt/2, which the accelerometer low-pass keeps as a tilt error under a steady turn
+  /// (a test works it out). BROAD: mean inclination 0.637° → 0.605°, trial 30 (stationary magnet,
+  /// turning at 7 rad/s RMS) 1.23° → 0.99°; its heading gets worse (1.61° → 1.89°), as if that
+  /// IMU's magnetometer lagged its gyro by more. false: at the end of the interval.
+  bool midpoint_readings = true;
   /// Latency compensation [s]: the published orientation is predicted this far ahead with the
   /// current rate, q ⊗ exp(ω τ), for a gyro whose readings lag the motion (group delay of its
   /// internal filter, transport). The filter's own state is not predicted. Off by default: it is
