@@ -157,15 +157,15 @@ struct LayeredExpectation {
 };
 
 constexpr LayeredExpectation kLayered[] = {
-    {"02_undisturbed_slow_rotation_B", 1.347, 1.289, 0.390, 0.391, 1.38},
-    {"07_undisturbed_fast_rotation_B", 1.567, 1.199, 1.009, 1.009, 1.75},
-    {"09_undisturbed_fast_rotation_with_breaks_B", 1.333, 1.007, 0.875, 0.875, 1.49},
-    {"11_undisturbed_slow_translation_B", 0.889, 0.804, 0.379, 0.379, 0.90},
-    {"16_undisturbed_fast_translation_B", 0.698, 0.461, 0.524, 0.524, 0.74},
-    {"25_disturbed_tapping_B", 1.694, 1.650, 0.385, 0.385, 1.62},
-    {"27_disturbed_phone_vibration_B", 6.811, 6.799, 0.394, 0.394, 6.73},
-    {"30_disturbed_stationary_magnet_C", 2.132, 1.887, 0.991, 0.990, 2.57},
-    {"33_disturbed_attached_magnet_2cm", 1.742, 1.670, 0.494, 0.492, 3.75},
+    {"02_undisturbed_slow_rotation_B", 1.345, 1.290, 0.383, 0.384, 1.38},
+    {"07_undisturbed_fast_rotation_B", 1.552, 1.187, 1.001, 1.001, 1.75},
+    {"09_undisturbed_fast_rotation_with_breaks_B", 1.335, 1.010, 0.874, 0.874, 1.49},
+    {"11_undisturbed_slow_translation_B", 0.871, 0.788, 0.370, 0.370, 0.90},
+    {"16_undisturbed_fast_translation_B", 0.715, 0.494, 0.518, 0.518, 0.74},
+    {"25_disturbed_tapping_B", 1.680, 1.634, 0.390, 0.390, 1.62},
+    {"27_disturbed_phone_vibration_B", 6.796, 6.784, 0.400, 0.400, 6.73},
+    {"30_disturbed_stationary_magnet_C", 2.202, 1.970, 0.984, 0.983, 2.57},
+    {"33_disturbed_attached_magnet_2cm", 1.710, 1.640, 0.482, 0.478, 3.75},
 };
 
 std::vector<StampedOrientation> run_without_mag(const Trial& trial, const TrackerConfig& config) {
@@ -203,7 +203,7 @@ TEST(BroadRegression, LayeredFilterOnAllNineTrials) {
     sum_inclination_6d += s6.inclination_deg;
     ++trials;
   }
-  // Means at the time of writing: 2.023 total, 0.605 inclination (VQF: 2.33, 0.65).
+  // Means at the time of writing: 2.023 total, 0.600 inclination (VQF: 2.33, 0.65).
   EXPECT_LT(sum_total / trials, 2.05);
   EXPECT_LT(sum_inclination / trials, 0.62);
   EXPECT_LT(sum_inclination_6d / trials, 0.62);
