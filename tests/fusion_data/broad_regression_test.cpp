@@ -157,15 +157,15 @@ struct LayeredExpectation {
 };
 
 constexpr LayeredExpectation kLayered[] = {
-    {"02_undisturbed_slow_rotation_B", 1.345, 1.290, 0.383, 0.384, 1.38},
-    {"07_undisturbed_fast_rotation_B", 1.552, 1.187, 1.001, 1.001, 1.75},
-    {"09_undisturbed_fast_rotation_with_breaks_B", 1.335, 1.010, 0.874, 0.874, 1.49},
-    {"11_undisturbed_slow_translation_B", 0.871, 0.788, 0.370, 0.370, 0.90},
-    {"16_undisturbed_fast_translation_B", 0.715, 0.494, 0.518, 0.518, 0.74},
-    {"25_disturbed_tapping_B", 1.680, 1.634, 0.390, 0.390, 1.62},
-    {"27_disturbed_phone_vibration_B", 6.796, 6.784, 0.400, 0.400, 6.73},
-    {"30_disturbed_stationary_magnet_C", 2.202, 1.970, 0.984, 0.983, 2.57},
-    {"33_disturbed_attached_magnet_2cm", 1.710, 1.640, 0.482, 0.478, 3.75},
+    {"02_undisturbed_slow_rotation_B", 1.340, 1.284, 0.383, 0.383, 1.38},
+    {"07_undisturbed_fast_rotation_B", 1.533, 1.161, 1.001, 1.001, 1.75},
+    {"09_undisturbed_fast_rotation_with_breaks_B", 1.322, 0.992, 0.874, 0.874, 1.49},
+    {"11_undisturbed_slow_translation_B", 0.874, 0.792, 0.369, 0.370, 0.90},
+    {"16_undisturbed_fast_translation_B", 0.725, 0.508, 0.517, 0.517, 0.74},
+    {"25_disturbed_tapping_B", 1.709, 1.663, 0.390, 0.390, 1.62},
+    {"27_disturbed_phone_vibration_B", 6.808, 6.796, 0.400, 0.400, 6.73},
+    {"30_disturbed_stationary_magnet_C", 2.149, 1.910, 0.984, 0.984, 2.57},
+    {"33_disturbed_attached_magnet_2cm", 1.742, 1.674, 0.482, 0.478, 3.75},
 };
 
 std::vector<StampedOrientation> run_without_mag(const Trial& trial, const TrackerConfig& config) {
@@ -203,7 +203,7 @@ TEST(BroadRegression, LayeredFilterOnAllNineTrials) {
     sum_inclination_6d += s6.inclination_deg;
     ++trials;
   }
-  // Means at the time of writing: 2.023 total, 0.600 inclination (VQF: 2.33, 0.65).
+  // Means at the time of writing: 2.022 total, 0.600 inclination (VQF: 2.33, 0.65).
   EXPECT_LT(sum_total / trials, 2.05);
   EXPECT_LT(sum_inclination / trials, 0.62);
   EXPECT_LT(sum_inclination_6d / trials, 0.62);

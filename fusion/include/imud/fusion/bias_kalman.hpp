@@ -32,9 +32,9 @@ struct BiasKalmanParams {
   double forget_time_s = 100.0;
   /// Steady-state uncertainty reached under motion updates [rad/s]; default 0.04 °/s. BROAD mean
   /// 9D total / inclination with the layered filter: 2.040° / 0.597° at 0.03 °/s, 2.023° / 0.600° at
-  /// 0.04, 2.024° / 0.605° at 0.05, 2.035° / 0.613° at 0.07 (2.13° total at 0.1): the total is flat
-  /// from 0.04 to 0.05, and below that the bias follows the tilt's errors more closely than the
-  /// heading likes.
+  /// 0.04, 2.024° / 0.605° at 0.05, 2.035° / 0.613° at 0.07 (2.13° total at 0.1; measured with 25 ms
+  /// bias windows and 10 ms heading steps): the total is flat from 0.04 to 0.05, and below that the
+  /// bias follows the tilt's errors more closely than the heading likes.
   double motion_sigma_rad_s = 0.04 * 0.017453292519943295;
   /// The world-vertical row weighs this times less than the horizontal ones; default 1e-4.
   double vertical_weight = 1e-4;

@@ -48,19 +48,20 @@ struct LayeredParams {
   /// Low-pass of the gyro whose value is the bias measurement at rest [s]; default 0.5.
   double rest_gyro_tau_s = 0.5;
   /// The heading layer runs once per this period [s] with the gain of the period; the readings in
-  /// between are skipped: with τ = mag_tau_s of seconds, 100 corrections per second lose nothing
-  /// (BROAD: identical to two decimals) and halve the cost of a 9D update. Default 0.01; range ≥ 0
-  /// (0: every reading).
-  double heading_period_s = 0.01;
+  /// between are skipped: with τ = mag_tau_s of seconds, 50 corrections per second lose nothing
+  /// (BROAD mean total 2.023° at 0.01 s and 0.02 s, inclination 0.600° at both) and keep most of
+  /// the heading layer's cost off the per-sample path. Default 0.02; range ≥ 0 (0: every reading).
+  double heading_period_s = 0.02;
   /// Bias from the tilt correction in motion; default on.
   bool motion_bias = true;
   /// In 9D, the heading correction also measures the world-vertical bias; default on.
   bool heading_bias = true;
   /// Length of a bias window [s]: the layers' corrections are summed over it and the Kalman filter
   /// steps once per window. The bias changes over minutes and its measurements pass the
-  /// accelerometer low-pass (τ = accel_tau_s), so 40 updates per second lose nothing and keep the
-  /// 3×3 Kalman step off the per-sample path. Default 0.025; range ≥ 0 (0: every sample).
-  double bias_window_s = 0.025;
+  /// accelerometer low-pass (τ = accel_tau_s), so 20 updates per second lose nothing (BROAD, with
+  /// heading_period_s 0.02: mean total 2.022°, inclination 0.600°, as at 0.025 s) and keep the 3×3
+  /// Kalman step off the per-sample path. Default 0.05; range ≥ 0 (0: every sample).
+  double bias_window_s = 0.05;
   /// Bias from the gyro at rest (beside the tracker's rest estimate); default on.
   bool rest_bias = true;
   /// Magnetic disturbance rejection; default on (off: every reading corrects the heading).
