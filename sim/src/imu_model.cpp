@@ -72,6 +72,8 @@ ImuModel::ImuModel(const ImuParams& params)
       mag_bias_(params.mag.bias) {
   if (!(params.rate_hz > 0.0) || !std::isfinite(params.rate_hz))
     throw std::invalid_argument("IMU rate must be > 0 Hz");
+  if (params.interval_mean_points < 0 || params.interval_mean_points > 1000)
+    throw std::invalid_argument("IMU interval_mean_points must be in 0..1000");
 }
 
 std::int64_t ImuModel::next_sample_time_ns() {

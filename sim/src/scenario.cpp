@@ -316,6 +316,11 @@ void read_imu(KeyReader imu, Scenario& sc) {
   if (auto b = imu.boolean("ideal")) p.ideal = *b;
   if (auto v = imu.number_min("timestamp_jitter", 0.0, false)) p.timestamp_jitter_s = *v;
   if (auto b = imu.boolean("magnetometer")) p.with_mag = *b;
+  if (const toml::node* n = imu.get("interval_mean_points")) {
+    const auto* i = n->as_integer();
+    if (!i || i->get() < 0 || i->get() > 1000) imu.fail("interval_mean_points", "must be an integer in 0..1000", n);
+    p.interval_mean_points = static_cast<int>(i->get());
+  }
   if (auto v = imu.vec3("magnetic_field")) p.magnetic_field_world_uT = *v;
   if (auto t = imu.subtable("gyro")) read_sensor(std::move(*t), p.gyro);
   if (auto t = imu.subtable("accel")) read_sensor(std::move(*t), p.accel);

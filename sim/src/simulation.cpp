@@ -111,11 +111,45 @@ RigidBodyState Simulation::interpolate(std::int64_t t_ns) const {
   return s;
 }
 
+std::int64_t Simulation::mean_point_ns(int j) const {
+  const std::int64_t span_ns = next_sample_ns_ - *interval_start_ns_;
+  return *interval_start_ns_ + span_ns * j / scenario_.imu.interval_mean_points;
+}
+
+void Simulation::add_due_mean_points() {
+  const int n = scenario_.imu.interval_mean_points;
+  if (n <= 0 || !interval_start_ns_) return;
+  for (; mean_points_added_ < n; ++mean_points_added_) {
+    const std::int64_t t = mean_point_ns(mean_points_added_ + 1);
+    if (t > t_ns_) break;
+    const TrueImuSignals point = true_signals(t, interpolate(t));
+    mean_sum_.omega_body_rad_s += point.omega_body_rad_s;
+    mean_sum_.specific_force_body_m_s2 += point.specific_force_body_m_s2;
+    mean_sum_.mag_body_uT += point.mag_body_uT;
+  }
+}
+
 void Simulation::sample_due_measurements() {
+  // Interval means: every point is added during the step whose two states bracket it (interpolate
+  // is exact only there), so the points are added as the steps pass, not when the sample is due.
+  const int n = scenario_.imu.interval_mean_points;
+  add_due_mean_points();
   while (next_sample_ns_ <= t_ns_) {
-    const RigidBodyState s = interpolate(next_sample_ns_);
-    pending_.push_back(imu_.measure(next_sample_ns_, true_signals(next_sample_ns_, s)));
+    TrueImuSignals truth;
+    if (n > 0 && interval_start_ns_) {
+      const double inv_n = 1.0 / n;
+      truth.omega_body_rad_s = inv_n * mean_sum_.omega_body_rad_s;
+      truth.specific_force_body_m_s2 = inv_n * mean_sum_.specific_force_body_m_s2;
+      truth.mag_body_uT = inv_n * mean_sum_.mag_body_uT;
+    } else {
+      truth = true_signals(next_sample_ns_, interpolate(next_sample_ns_));
+    }
+    pending_.push_back(imu_.measure(next_sample_ns_, truth));
+    interval_start_ns_ = next_sample_ns_;
     next_sample_ns_ = imu_.next_sample_time_ns();
+    mean_points_added_ = 0;
+    mean_sum_ = TrueImuSignals{};
+    add_due_mean_points();  // the next interval's points inside this step
   }
 }
 

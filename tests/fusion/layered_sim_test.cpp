@@ -2,8 +2,10 @@
 // state at each sample instant, the gyro bias the IMU model's. Disturbances a real sensor meets are
 // injected into the samples, where the truth says exactly what they are: a magnet next to the sensor
 // (a world-fixed field added to the earth's), vibration (a kinetic acceleration added to the specific
-// force). The simulator samples instantaneous rates, so the filter reads them as such here
-// (rates_are_interval_means = false); BROAD's recorded gyro is read as interval means (fusion_data).
+// force). The simulator samples instantaneous rates by default, so the filter reads them as such
+// here (rates_are_interval_means = false), except where the simulated IMU averages over each sample
+// interval and the filter's defaults are checked against it; BROAD's recorded gyro is read as
+// interval means (fusion_data).
 #include "imud/fusion/metrics.hpp"
 #include "imud/fusion/tracker.hpp"
 #include "imud/sim/builtin_scenarios.hpp"
@@ -146,6 +148,34 @@ TEST(LayeredOnSimulation, TumblingBodyWithBias9D) {
   EXPECT_LT(r.inclination_rms_deg, 0.4);
   EXPECT_LT(r.heading_rms_deg, 0.4);
   EXPECT_LT(r.bias_error_rad_s.norm(), 0.12 * kDeg) << r.bias_error_rad_s.transpose() / kDeg;
+}
+
+TEST(LayeredOnSimulation, AnAveragingImuIsReadAsIntervalMeans) {
+  // The tumbling body (170 °/s) seen by an IMU whose samples are means over their 5 ms interval
+  // (interval_mean_points), as a MEMS part with an averaging decimation filter reports them. The
+  // filter's default reading model is exactly that: gyro samples as interval means, accelerometer
+  // and magnetometer readings at the interval's middle. Each part of it matters: reading the
+  // samples as instantaneous, or the accelerometer at the interval's end, costs accuracy.
+  RunOptions o;
+  o.duration_s = 120.0;
+  sim::Scenario averaging = with_bias("tumbling", kBiasDegS);
+  averaging.imu.interval_mean_points = 20;
+  TrackerConfig model;  // the defaults
+  model.filter = "layered";
+  TrackerConfig at_end = model;
+  at_end.layered.midpoint_readings = false;
+  const SimScore r = run(averaging, model, o);
+  const SimScore end = run(averaging, at_end, o);
+  const SimScore instantaneous = run(averaging, layered_config(), o);
+  ASSERT_GT(r.samples, 10'000u);
+  EXPECT_LT(r.inclination_rms_deg, 0.25);
+  EXPECT_LT(r.heading_rms_deg, 0.3);
+  // At the time of writing: 0.15° against 0.52° (end) and 0.53° (instantaneous); heading 0.20°
+  // against 0.26° and 0.27°.
+  EXPECT_LT(r.inclination_rms_deg, 0.5 * end.inclination_rms_deg);
+  EXPECT_LT(r.inclination_rms_deg, 0.5 * instantaneous.inclination_rms_deg);
+  EXPECT_LT(r.heading_rms_deg, end.heading_rms_deg);
+  EXPECT_LT(r.heading_rms_deg, instantaneous.heading_rms_deg);
 }
 
 TEST(LayeredOnSimulation, MagnetNextToTheSensorIsRiddenOutOnTheGyro) {

@@ -241,4 +241,39 @@ TEST(ImuModel, SampleRateIndependentOfStepIsInterpolated) {
   }
 }
 
+TEST(ImuModel, IntervalMeansAverageTheTruthOverTheSampleInterval) {
+  // A level body turning at 20 rad/s about world z, 100 Hz, on the default step: the field (0, 20,
+  // −40) µT turns in the body as R(φ)ᵀ B = (20 sin φ, 20 cos φ, −40), φ = ω t. With N points, sample
+  // k must read the mean of that at φ = ω (t_{k−1} + j Δt / N), j = 1..N, worked out here directly;
+  // and that is within N⁻¹-order of the interval's exact mean, 20 (cos φ0 − cos φ1, sin φ1 − sin φ0)
+  // / (φ1 − φ0). The gyro's mean is the constant rate.
+  constexpr double kRate = 20.0, kDt = 0.01;
+  constexpr int kPoints = 200;
+  imud::sim::Scenario sc;
+  sc.pivot = true;
+  sc.inertia_body_kg_m2 = imud::sim::Mat3::Identity();
+  sc.omega_world_rad_s = Vec3(0.0, 0.0, kRate);
+  sc.imu.rate_hz = 1.0 / kDt;
+  sc.imu.ideal = true;
+  sc.imu.interval_mean_points = kPoints;
+  imud::sim::Simulation sim(sc);
+  const auto field = [](double phi) { return Vec3(20.0 * std::sin(phi), 20.0 * std::cos(phi), -40.0); };
+  const auto s0 = sim.advance_to_next_imu_sample();
+  ASSERT_TRUE(s0);
+  EXPECT_LT((*s0->mag_uT - field(0.0)).norm(), 1e-9);  // the first sample has no interval
+  for (int k = 1; k < 50; ++k) {
+    const auto s = sim.advance_to_next_imu_sample();
+    ASSERT_TRUE(s);
+    const double phi0 = kRate * (k - 1) * kDt, phi1 = kRate * k * kDt;
+    Vec3 points_mean = Vec3::Zero();
+    for (int j = 1; j <= kPoints; ++j) points_mean += field(phi0 + (phi1 - phi0) * j / kPoints) / kPoints;
+    const Vec3 exact_mean(20.0 * (std::cos(phi0) - std::cos(phi1)) / (phi1 - phi0),
+                          20.0 * (std::sin(phi1) - std::sin(phi0)) / (phi1 - phi0), -40.0);
+    EXPECT_LT((*s->mag_uT - points_mean).norm(), 1e-6) << "k = " << k;
+    EXPECT_LT((*s->mag_uT - exact_mean).norm(), 20.0 * (phi1 - phi0) / kPoints) << "k = " << k;
+    EXPECT_GT((*s->mag_uT - field(phi1)).norm(), 1.0) << "k = " << k;  // not the value at the end
+    EXPECT_LT((s->gyro_rad_s - Vec3(0.0, 0.0, kRate)).norm(), 1e-9) << "k = " << k;
+  }
+}
+
 }  // namespace

@@ -104,6 +104,7 @@ rate = 100.0
 seed = 9
 ideal = true
 timestamp_jitter = 1e-5
+interval_mean_points = 16
 magnetic_field = [0.0, 22.0, -42.0]
 [imu.gyro]
 noise_density = 1e-3
@@ -124,6 +125,7 @@ range = [100.0, 100.0, 200.0]
   EXPECT_EQ(sc.imu.rate_hz, 100.0);
   EXPECT_EQ(sc.imu.seed, 9u);
   EXPECT_TRUE(sc.imu.ideal);
+  EXPECT_EQ(sc.imu.interval_mean_points, 16);
   EXPECT_EQ(sc.imu.magnetic_field_world_uT, Vec3(0.0, 22.0, -42.0));
   EXPECT_EQ(sc.imu.gyro.range, Vec3::Constant(10.0));
   EXPECT_EQ(sc.imu.gyro.bias, Vec3(0.01, 0.0, 0.0));
@@ -155,6 +157,10 @@ TEST(Scenario, UnknownKeysAreNamed) {
               StartsWith("quiz.toml: force[0].duraton: unknown key"));
   EXPECT_THAT(error_of(kBody + "[intergrator]\nstep = 0.1\n"), StartsWith("quiz.toml: intergrator: unknown key"));
   EXPECT_THAT(error_of(kBody + "[imu.gyro]\nnoise = 1\n"), StartsWith("quiz.toml: imu.gyro.noise: unknown key"));
+  for (const char* points : {"-1", "1001", "2.5", "\"many\""})
+    EXPECT_THAT(error_of(kBody + "[imu]\ninterval_mean_points = " + points + "\n"),
+                StartsWith("quiz.toml: imu.interval_mean_points: must be an integer in 0..1000"))
+        << points;
   // The line is added for finding it.
   EXPECT_THAT(error_of(kBody + "mas = 1\n"), HasSubstr("(line 4)"));
 }

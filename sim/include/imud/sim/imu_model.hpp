@@ -52,6 +52,11 @@ struct ImuParams {
   std::uint64_t seed = 1;
   bool ideal = false;               // true: measurements equal the truth, no jitter
   double timestamp_jitter_s = 0.0;  // σ of each sample instant around its nominal time (clipped to ±0.4 period)
+  /// What a sample's truth is. 0 (default): the true signals at the sample's instant. N > 0: their
+  /// mean at N evenly spaced instants over the interval that ends at the sample, the last one at
+  /// the sample itself: what a MEMS part reports when its decimation filter averages over the output
+  /// period (the first sample, with no interval before it, is instantaneous). At most 1000.
+  int interval_mean_points = 0;
   bool with_mag = true;             // emit magnetometer readings
   /// World magnetic field, µT, ENU: 20 µT north (+y) and 40 µT down (−z), roughly mid-latitude Europe
   /// (inclination ≈ 63°).

@@ -58,6 +58,10 @@ class Simulation {
   void anchor_forces_starting_before(std::int64_t t_end_ns);
   RigidBodyState interpolate(std::int64_t t_ns) const;
   void sample_due_measurements();
+  /// Interval means: the instant of point j (1..N) of the interval ending at next_sample_ns_.
+  std::int64_t mean_point_ns(int j) const;
+  /// Adds the interval's points up to time_ns() (each while its step's states bracket it).
+  void add_due_mean_points();
 
   Scenario scenario_;
   RigidBody body_;
@@ -69,6 +73,10 @@ class Simulation {
   std::int64_t steps_ = 0;
   std::vector<std::optional<Vec3>> force_point_body_m_;  // set when each force starts
   std::int64_t next_sample_ns_ = 0;
+  // Interval means (ImuParams::interval_mean_points): the interval's start and the sum so far.
+  std::optional<std::int64_t> interval_start_ns_;
+  int mean_points_added_ = 0;
+  TrueImuSignals mean_sum_;
   std::deque<fusion::ImuSample> pending_;
   WrenchFunction wrench_fn_;
 };
