@@ -15,6 +15,7 @@ set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$here/bench/imud_port.sh"
+source "$here/bench/release_build.sh"
 clients_list="1 8 32"
 seconds=20
 rate=1000
@@ -37,11 +38,9 @@ while (($#)); do
 done
 
 if ((build)); then
-  cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DIMUD_BUILD_TESTS=OFF \
-    -DIMUD_BUILD_BENCH=OFF >/dev/null
   targets=(daemon/imud daemon/imud_probe)
   ((replay)) && targets+=(daemon/imuctl)  # writes the replayed file
-  ninja -C "$build_dir" "${targets[@]}"
+  imud_release_build "$build_dir" "${targets[@]}"
 fi
 imud="$build_dir/daemon/imud"
 probe="$build_dir/daemon/imud_probe"

@@ -13,6 +13,7 @@
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+source "$here/bench/release_build.sh"
 devices=16
 rate=1000
 seconds=10
@@ -32,11 +33,7 @@ while (($#)); do
   esac
 done
 
-if ((build)); then
-  cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DIMUD_BUILD_TESTS=OFF \
-    -DIMUD_BUILD_BENCH=OFF >/dev/null
-  ninja -C "$build_dir" daemon/imud daemon/imud_mqtt_probe daemon/imud_probe
-fi
+if ((build)); then imud_release_build "$build_dir" daemon/imud daemon/imud_mqtt_probe daemon/imud_probe; fi
 imud="$build_dir/daemon/imud"
 probe="$build_dir/daemon/imud_mqtt_probe"
 tcp_probe="$build_dir/daemon/imud_probe"

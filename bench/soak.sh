@@ -13,6 +13,7 @@ set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$here/bench/imud_port.sh"
+source "$here/bench/release_build.sh"
 seconds_of_data=3600
 clients=4
 window=10
@@ -30,11 +31,7 @@ while (($#)); do
   esac
 done
 
-if ((build)); then
-  cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DIMUD_BUILD_TESTS=OFF \
-    -DIMUD_BUILD_BENCH=OFF > /dev/null
-  ninja -C "$build_dir" daemon/imud daemon/imud_probe daemon/imuctl
-fi
+if ((build)); then imud_release_build "$build_dir" daemon/imud daemon/imud_probe daemon/imuctl; fi
 work=$(mktemp -d /tmp/imud_soak.XXXXXX)
 imud_pid=""
 dump_pid=""
