@@ -95,12 +95,9 @@ int run_fuse(const FuseOptions& o) {
     if (*o.accel_lowpass > 0) config.complementary.accel_lowpass_tau_s = *o.accel_lowpass;
     else config.complementary.accel_lowpass_tau_s.reset();
   }
-  if (o.latency_s > 0) {
-    if (o.filter != "layered") {
-      logger()->error("--latency is a setting of the layered filter, not of '{}'", o.filter);
-      return 2;
-    }
-    config.layered.output_lead_s = o.latency_s;
+  if (const auto error = fusion::set_latency(config, o.latency_s)) {
+    logger()->error("--latency {}", *error);
+    return 2;
   }
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -186,7 +183,6 @@ void add_fuse_command(CLI::App& app) {
   cmd->add_option("--latency", opts->latency_s,
                   "layered: the sensor's readings lag the motion by this much [s]; the published "
                   "orientation is predicted ahead by it with the current rate; 0: off")
-      ->check(CLI::Range(0.0, fusion::kMaxLatency_s))
       ->capture_default_str();
   cmd->callback([opts] {
     try {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -139,12 +140,6 @@ class Reader {
       if (k == "gyro_range_rad_s") tc.gyro_range_rad_s = number(n, key, 0, false);
       if (k == "accel_range_m_s2") tc.accel_range_m_s2 = number(n, key, 0, false);
       if (k == "mag_range_uT") tc.mag_range_uT = number(n, key, 0, false);
-      if (k == "latency_s") {
-        const double latency_s = number(n, key, 0);
-        if (latency_s > fusion::kMaxLatency_s)
-          fail(n.source(), key, "must be at most " + std::to_string(fusion::kMaxLatency_s) + " s");
-        if (latency_s > 0) tc.layered.output_lead_s = latency_s;
-      }
       if (k == "complementary") complementary(table(n, key), key + ".", tc.complementary);
       if (k == "rest") {
         const auto& r = table(n, key);
@@ -165,8 +160,10 @@ class Reader {
         if (const auto* tau = b.get("tau_s")) tc.gyro_bias.tau_s = number(*tau, key + ".tau_s", 0, false);
       }
     }
-    if (tc.layered.output_lead_s && tc.filter != "layered")
-      fail(t.get("latency_s")->source(), p + "latency_s", "is a setting of the layered filter, not of '" + tc.filter + "'");
+    // After the loop: the rule depends on the filter, which may come later in the table.
+    if (const auto* n = t.get("latency_s"))
+      if (const auto error = fusion::set_latency(tc, number(*n, p + "latency_s", -std::numeric_limits<double>::max())))
+        fail(n->source(), p + "latency_s", *error);
     tc.complementary.integrator = tc.integrator;
     return d;
   }

@@ -10,6 +10,18 @@ namespace imud::fusion {
 
 std::vector<std::string> known_filter_names() { return {"layered", "complementary", "gyro"}; }
 
+std::optional<std::string> set_latency(TrackerConfig& config, double latency_s) {
+  if (!(latency_s >= 0.0)) return "must be >= 0";
+  if (latency_s > kMaxLatency_s) return "must be at most " + std::to_string(kMaxLatency_s) + " s";
+  if (latency_s == 0.0) {
+    config.layered.output_lead_s.reset();
+    return std::nullopt;
+  }
+  if (config.filter != "layered") return "is a setting of the layered filter, not of '" + config.filter + "'";
+  config.layered.output_lead_s = latency_s;
+  return std::nullopt;
+}
+
 std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config) {
   if (config.filter == "gyro") return std::make_unique<GyroFilter>(config.integrator);
   if (config.filter == "complementary") {

@@ -61,6 +61,10 @@ struct TrackerConfig {
 std::vector<std::string> known_filter_names();
 /// nullptr for an unknown name.
 std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config);
+/// Sets a sensor latency of latency_s (0: off) for `filter`, the one rule for the configuration
+/// file and the command line: the error to report ("must be >= 0", "must be at most …", "is a
+/// setting of the layered filter, not of '…'"), or nullopt when it was set.
+std::optional<std::string> set_latency(TrackerConfig& config, double latency_s);
 
 class Tracker {
  public:
