@@ -2,11 +2,12 @@ imud_add_test_suite(imud_hid_tests
   report_descriptor_test.cpp
   hid_sensor_test.cpp
   sony_test.cpp
+  sony_real_calibration_test.cpp
   hid_target_test.cpp
   hid_source_test.cpp
   recordings_test.cpp
 )
-target_link_libraries(imud_hid_tests PRIVATE imud::drivers)
+target_link_libraries(imud_hid_tests PRIVATE imud::drivers nlohmann_json::nlohmann_json)
 
 # imuctl hid describe on a recording's descriptor and on a broken one (the error names the byte).
 add_test(NAME imuctl_hid_describe_recording

@@ -68,9 +68,9 @@ TEST(SonyCalibration, UsbLayout) {
   EXPECT_TRUE(c->from_device);
   // Gyro: 1080 deg/s over 16000 counts = 0.0675 deg/s per count on every axis here.
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(c->gyro[static_cast<std::size_t>(k)].si_per_count, 0.0675 * kDeg, 1e-15);
-  EXPECT_EQ(c->gyro[0].bias_counts, 2.0);
-  EXPECT_EQ(c->gyro[1].bias_counts, -3.0);
-  EXPECT_EQ(c->gyro[2].bias_counts, 5.0);
+  // The kernel's denominators |plus − bias| + |minus − bias|: 7998 + 8002, 8103 + 7897, 7945 + 8055;
+  // the gyro bias is not an offset.
+  for (const auto& g : c->gyro) EXPECT_EQ(g.bias_counts, 0.0);
   // Accel: 2 g over the ± span; bias is the midpoint.
   EXPECT_NEAR(c->accel[0].si_per_count, 2.0 / 16384.0 * kG, 1e-15);
   EXPECT_EQ(c->accel[0].bias_counts, 0.0);
@@ -100,9 +100,20 @@ TEST(SonyCalibration, BadReportsAreRefused) {
   const auto full = calibration_usb(2);
   EXPECT_EQ(sony::parse_calibration(std::span(full).first(34), sony::CalibrationLayout::usb).error(),
             DecodeError::truncated);
+  // The kernel's denominator |plus − bias| + |minus − bias| is zero only when both references are
+  // the bias; plus == minus alone still spans 2 × |plus − bias|.
   auto zero_range = calibration_usb(2);
-  put_i16(zero_range, 9, 8000);  // pitch− == pitch+
+  put_i16(zero_range, 7, 2);
+  put_i16(zero_range, 9, 2);  // pitch+ == pitch− == bias
   EXPECT_EQ(sony::parse_calibration(zero_range, sony::CalibrationLayout::usb).error(), DecodeError::malformed);
+  auto equal_references = calibration_usb(2);
+  put_i16(equal_references, 9, 8000);  // pitch− == pitch+ = 8000, bias 2: 2 × 7998 counts
+  const auto equal = sony::parse_calibration(equal_references, sony::CalibrationLayout::usb);
+  ASSERT_TRUE(equal);
+  EXPECT_NEAR(equal->gyro[0].si_per_count, 1080.0 / 15996.0 * kDeg, 1e-15);
+  auto zero_accel_range = calibration_usb(2);
+  put_i16(zero_accel_range, 25, 8192);  // x− == x+
+  EXPECT_EQ(sony::parse_calibration(zero_accel_range, sony::CalibrationLayout::usb).error(), DecodeError::malformed);
   auto zero_speed = calibration_usb(2);
   put_i16(zero_speed, 19, 0);
   put_i16(zero_speed, 21, 0);
@@ -132,9 +143,10 @@ std::vector<std::uint8_t> ds4_usb_report() {
 }
 
 void expect_calibrated_motion(const sony::MotionReport& m) {
-  EXPECT_NEAR(m.gyro_rad_s.x(), (1002 - 2) * 0.0675 * kDeg, 1e-12);  // 67.5 deg/s
-  EXPECT_NEAR(m.gyro_rad_s.y(), 0.0, 1e-15);                         // raw == bias
-  EXPECT_NEAR(m.gyro_rad_s.z(), (165 - 5) * 0.0675 * kDeg, 1e-12);   // 10.8 deg/s
+  // No gyro offset (hid-playstation.c since 2023): raw × 0.0675 deg/s.
+  EXPECT_NEAR(m.gyro_rad_s.x(), 1002 * 0.0675 * kDeg, 1e-12);  // 67.635 deg/s
+  EXPECT_NEAR(m.gyro_rad_s.y(), -3 * 0.0675 * kDeg, 1e-15);    // raw == the bias, still −0.2025 deg/s
+  EXPECT_NEAR(m.gyro_rad_s.z(), 165 * 0.0675 * kDeg, 1e-12);   // 11.1375 deg/s
   EXPECT_NEAR(m.accel_m_s2.x(), 0.5 * kG, 1e-12);                    // 4096 of 8192 per g
   EXPECT_NEAR(m.accel_m_s2.y(), 0.0, 1e-12);                         // raw == bias 100
   EXPECT_NEAR(m.accel_m_s2.z(), -8200.0 / 8200.0 * kG, 1e-12);       // (−8400 + 200) at 8200 per g

@@ -3,6 +3,7 @@
 #include "imud/drivers/byte_order.hpp"
 #include "imud/drivers/hid/crc32.hpp"
 
+#include <cstdlib>
 #include <numbers>
 
 namespace imud::drivers::hid::sony {
@@ -13,8 +14,6 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kStandardGravity_m_s2 = 9.80665;
 constexpr std::uint8_t kInputCrcSeed = 0xA1;    // Bluetooth HID "DATA | Input" header byte
 constexpr std::uint8_t kFeatureCrcSeed = 0xA3;  // Bluetooth HID "DATA | Feature" header byte
-
-double i16(std::span<const std::uint8_t> b, std::size_t at) { return static_cast<double>(read_i16_le(b, at)); }
 
 bool crc_ok(std::span<const std::uint8_t> report, std::uint8_t seed) {
   if (report.size() < 5) return false;
@@ -36,25 +35,30 @@ Decoded<ImuCalibration> parse_calibration(std::span<const std::uint8_t> r, Calib
   if (r.size() < kCalibrationReportMinBytes) return DecodeError::truncated;
   ImuCalibration c;
   c.from_device = true;
-  // plus/minus offsets per gyro axis (pitch, yaw, roll = x, y, z).
+  // Plus/minus references per gyro axis (pitch, yaw, roll = x, y, z).
   const std::array<std::pair<std::size_t, std::size_t>, 3> gyro_refs =
       layout == CalibrationLayout::usb
           ? std::array<std::pair<std::size_t, std::size_t>, 3>{{{7, 9}, {11, 13}, {15, 17}}}
           : std::array<std::pair<std::size_t, std::size_t>, 3>{{{7, 13}, {9, 15}, {11, 17}}};
-  // Plus and minus are the readings at +speed and −speed deg/s, so the pair spans 2×speed.
-  const double speed_2x_deg_s = i16(r, 19) + i16(r, 21);
-  if (speed_2x_deg_s == 0.0) return DecodeError::malformed;
+  // The kernel's integers (hid-playstation.c, docs/hid.md): speed_2x = speed+ + speed−;
+  // sens_denom = |plus − bias| + |minus − bias|; deg/s = raw × speed_2x / sens_denom. The bias
+  // only measures the two references from the rest reading; it is not subtracted from readings.
+  const int speed_2x_deg_s = read_i16_le(r, 19) + read_i16_le(r, 21);
+  if (speed_2x_deg_s == 0) return DecodeError::malformed;
   for (std::size_t k = 0; k < 3; ++k) {
-    const double range_counts = i16(r, gyro_refs[k].first) - i16(r, gyro_refs[k].second);
-    if (range_counts == 0.0) return DecodeError::malformed;
-    c.gyro[k] = {i16(r, 1 + 2 * k), speed_2x_deg_s / range_counts * kDegToRad};
+    const int bias = read_i16_le(r, 1 + 2 * k);
+    const int plus = read_i16_le(r, gyro_refs[k].first), minus = read_i16_le(r, gyro_refs[k].second);
+    const int sens_denom = std::abs(plus - bias) + std::abs(minus - bias);
+    if (sens_denom == 0) return DecodeError::malformed;
+    c.gyro[k] = {0.0, static_cast<double>(speed_2x_deg_s) / sens_denom * kDegToRad};
   }
-  // Plus and minus are the readings at +1 g and −1 g; the bias is their midpoint.
+  // range_2g = plus − minus (the readings at +1 g and −1 g); bias = plus − range_2g / 2 in C's
+  // integer division (towards zero); g = (raw − bias) × 2 / range_2g.
   for (std::size_t k = 0; k < 3; ++k) {
-    const double plus = i16(r, 23 + 4 * k), minus = i16(r, 25 + 4 * k);
-    const double range_2g_counts = plus - minus;
-    if (range_2g_counts == 0.0) return DecodeError::malformed;
-    c.accel[k] = {plus - range_2g_counts / 2.0, 2.0 / range_2g_counts * kStandardGravity_m_s2};
+    const int plus = read_i16_le(r, 23 + 4 * k), minus = read_i16_le(r, 25 + 4 * k);
+    const int range_2g = plus - minus;
+    if (range_2g == 0) return DecodeError::malformed;
+    c.accel[k] = {static_cast<double>(plus - range_2g / 2), 2.0 / range_2g * kStandardGravity_m_s2};
   }
   return c;
 }

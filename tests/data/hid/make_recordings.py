@@ -87,12 +87,17 @@ def calibration_bt():
 
 
 def sony_si(gyro_raw, accel_raw):
+    # Linux hid-playstation.c since its 2023 fix "correct DualShock4/DualSense gyro bias handling":
+    # the gyro bias only measures the ±references from the rest reading, it is no offset.
     speed_2x = SPEED_PLUS + SPEED_MINUS
-    gyro = [(gyro_raw[k] - BIAS[k]) * speed_2x / (GYRO_PLUS[k] - GYRO_MINUS[k]) * DEG for k in range(3)]
+    gyro = []
+    for k in range(3):
+        sens_denom = abs(GYRO_PLUS[k] - BIAS[k]) + abs(GYRO_MINUS[k] - BIAS[k])
+        gyro.append(gyro_raw[k] * speed_2x / sens_denom * DEG)
     accel = []
     for k in range(3):
         range_2g = ACC_PLUS[k] - ACC_MINUS[k]
-        bias = ACC_PLUS[k] - range_2g / 2
+        bias = ACC_PLUS[k] - int(range_2g / 2)  # C's integer division, towards zero
         accel.append((accel_raw[k] - bias) * 2 / range_2g * G)
     return gyro, accel
 

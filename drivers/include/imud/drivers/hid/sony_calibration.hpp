@@ -5,6 +5,11 @@
 // references from 7 (USB order pitch+, pitch−, yaw+, yaw−, roll+, roll−; the DualShock 4 over
 // Bluetooth stores all three "plus" first); gyro speed plus/minus at 19, 21; accelerometer x+, x−,
 // y+, y−, z+, z− at 23…33.
+//
+// The conversion is the kernel's since its 2023 fixes "correct DualShock4/DualSense gyro bias
+// handling" (docs/hid.md gives the formulas and their source): the gyro bias enters only the
+// sensitivity, |plus − bias| + |minus − bias| counts for 2 × speed deg/s, and is not subtracted
+// from readings; the accelerometer's bias is plus − (plus − minus) / 2 in integer arithmetic.
 
 #include "imud/drivers/decode_result.hpp"
 
@@ -41,7 +46,8 @@ inline constexpr std::size_t kDualShock4BluetoothCalibrationBytes = 41;  // 37 +
 inline constexpr std::uint8_t kDualSenseCalibrationId = 0x05;
 
 /// Parses the feature report (its report-id byte first). truncated: shorter than 35 bytes;
-/// malformed: a zero range or gyro speed (the kernel rejects those too and falls back).
+/// malformed: a zero gyro sensitivity denominator, accelerometer range or gyro speed (the kernel
+/// falls back to nominal scales for such an axis; imud for the whole report, with a note).
 Decoded<ImuCalibration> parse_calibration(std::span<const std::uint8_t> feature_report, CalibrationLayout layout);
 
 /// Bluetooth feature reports end in a CRC32 of 0xA3 followed by everything but the CRC.
