@@ -27,6 +27,8 @@ add_library(imud_drivers
   src/raw_capture.cpp
   src/pseudo_terminal.cpp
   src/serial_source.cpp
+  src/stream_diagnosis.cpp
+  src/tlog.cpp
   # HID: descriptor parser, pure decoders, hidapi transport, recorded streams, the device loop.
   src/hid/report_descriptor.cpp
   src/hid/descriptor_text.cpp

@@ -5,6 +5,7 @@
 #include "imud/drivers/replay_source.hpp"
 #include "imud/drivers/serial_source.hpp"
 #include "imud/drivers/sim_source.hpp"
+#include "imud/drivers/tlog.hpp"
 
 #include <stdexcept>
 
@@ -14,6 +15,7 @@ std::vector<std::string> supported_schemes() { return {"sim", "replay", "serial"
 
 std::unique_ptr<Source> open_source(const DeviceUri& uri) {
   if (uri.scheme == "replay") {
+    if (is_tlog(uri.path)) return make_tlog_source(uri);
     if (is_raw_capture(uri.path))
       return std::make_unique<RawCaptureSource>(uri.text, uri.path, parse_replay_options(uri));
     return std::make_unique<ReplaySource>(uri.text, uri.path, parse_replay_options(uri));

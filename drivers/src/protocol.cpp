@@ -31,7 +31,7 @@ std::optional<Protocol> parse_protocol(std::string_view name) {
 namespace {
 
 constexpr std::array kOptionKeys = {"accel_range_g", "gyro_range_dps", "quaternion",    "mag_uT_per_count", "mavlink_msgid",
-                                    "mavlink_sysid", "mavlink_compid", "mag_uT_per_unit", "smooth"};
+                                    "mavlink_sysid", "mavlink_compid", "mag_uT_per_unit", "smooth", "mavlink_raw_imu"};
 
 double positive_number(const DeviceUri& uri, const std::string& key, const std::string& text) {
   std::size_t used = 0;
@@ -53,12 +53,14 @@ unsigned small_integer(const DeviceUri& uri, const std::string& key, const std::
   return static_cast<unsigned>(v);
 }
 
-/// Framer → decode → assembler, with the per-protocol pieces as template parameters.
+/// Framer → decode → assembler, with the per-protocol pieces as template parameters. `describe`
+/// names a valid frame that is not used (for FrameTally).
 template <class FramerT, class AssemblerT, class DecodeFn>
 class ChainDecoder final : public SampleDecoder {
  public:
-  ChainDecoder(Protocol protocol, AssemblerT assembler, DecodeFn decode, bool smooth)
-      : protocol_(protocol), assembler_(std::move(assembler)), decode_(decode), smooth_(smooth) {}
+  using DescribeFn = std::string (*)(std::span<const std::uint8_t>);
+  ChainDecoder(Protocol protocol, AssemblerT assembler, DecodeFn decode, bool smooth, DescribeFn describe)
+      : protocol_(protocol), assembler_(std::move(assembler)), decode_(decode), smooth_(smooth), describe_(describe) {}
 
   void feed(std::span<const std::uint8_t> bytes, std::int64_t host_receive_ns) override {
     framer_.feed(bytes);
@@ -66,6 +68,7 @@ class ChainDecoder final : public SampleDecoder {
       const auto decoded = decode_(*frame);
       if (!decoded) {
         ++(decoded.error() == DecodeError::unsupported_message ? counters_.unsupported : counters_.decode_errors);
+        if (decoded.error() == DecodeError::unsupported_message) tally_unused(describe_(*frame));
         if (decoded.error() == DecodeError::unsupported_message && protocol_ != Protocol::ximu3)
           ++counters_.valid_frames;  // checksummed frames of other messages still identify the protocol
         continue;
@@ -99,13 +102,23 @@ class ChainDecoder final : public SampleDecoder {
   AssemblerT assembler_;
   DecodeFn decode_;
   bool smooth_;
+  DescribeFn describe_;
   HostTimeSmoother smoother_;
   std::deque<fusion::ImuSample> ready_;
 };
 
 template <class FramerT, class AssemblerT, class DecodeFn>
-std::unique_ptr<SampleDecoder> make_chain(Protocol p, AssemblerT assembler, DecodeFn decode, bool smooth) {
-  return std::make_unique<ChainDecoder<FramerT, AssemblerT, DecodeFn>>(p, std::move(assembler), decode, smooth);
+std::unique_ptr<SampleDecoder> make_chain(Protocol p, AssemblerT assembler, DecodeFn decode, bool smooth,
+                                          std::string (*describe)(std::span<const std::uint8_t>)) {
+  return std::make_unique<ChainDecoder<FramerT, AssemblerT, DecodeFn>>(p, std::move(assembler), decode, smooth, describe);
+}
+
+std::string describe_ximu3(std::span<const std::uint8_t> frame) {
+  if (frame.empty()) return "x-IMU3 empty line";
+  if (frame[0] >= 0x80) return "x-IMU3 binary '" + std::string(1, static_cast<char>(frame[0] - 0x80)) + "'";
+  if (frame[0] == '{') return "x-IMU3 JSON";
+  if (frame[0] >= 0x20 && frame[0] < 0x7F) return "x-IMU3 '" + std::string(1, static_cast<char>(frame[0])) + "'";
+  return "x-IMU3 line";
 }
 
 }  // namespace
@@ -131,6 +144,11 @@ ProtocolOptions parse_protocol_options(const DeviceUri& uri) {
     o.mavlink.sysid = static_cast<std::uint8_t>(small_integer(uri, "mavlink_sysid", *v, 255));
   if (auto v = uri.param("mavlink_compid"))
     o.mavlink.compid = static_cast<std::uint8_t>(small_integer(uri, "mavlink_compid", *v, 255));
+  if (auto v = uri.param("mavlink_raw_imu")) {
+    if (*v == "ardupilot") o.mavlink_decode.raw_imu = mavlink::RawImuUnits::ardupilot;
+    else if (*v == "counts") o.mavlink_decode.raw_imu = mavlink::RawImuUnits::counts;
+    else throw std::invalid_argument("device '" + uri.text + "': mavlink_raw_imu=" + *v + " (expected ardupilot or counts)");
+  }
   if (auto v = uri.param("mag_uT_per_unit")) o.ximu3.mag_uT_per_unit = positive_number(uri, "mag_uT_per_unit", *v);
   if (auto v = uri.param("smooth")) {
     if (*v != "0" && *v != "1") throw std::invalid_argument("device '" + uri.text + "': smooth=" + *v + " (expected 0 or 1)");
@@ -146,16 +164,19 @@ std::unique_ptr<SampleDecoder> make_sample_decoder(Protocol protocol, const Prot
       return make_chain<witmotion::WitmotionFramer>(
           protocol, witmotion::WitmotionAssembler{},
           [decode_options](std::span<const std::uint8_t> f) { return witmotion::decode(f, decode_options); },
-          options.smooth_host_time);
+          options.smooth_host_time, &witmotion::describe_frame);
     }
-    case Protocol::mavlink:
+    case Protocol::mavlink: {
+      const auto decode_options = options.mavlink_decode;
       return make_chain<mavlink::MavlinkFramer>(
           protocol, mavlink::MavlinkAssembler{options.mavlink},
-          [](std::span<const std::uint8_t> f) { return mavlink::decode(f); }, false);
+          [decode_options](std::span<const std::uint8_t> f) { return mavlink::decode(f, decode_options); }, false,
+          &mavlink::describe_frame);
+    }
     case Protocol::ximu3:
       return make_chain<ximu3::Ximu3Framer>(
           protocol, ximu3::Ximu3Assembler{options.ximu3},
-          [](std::span<const std::uint8_t> f) { return ximu3::decode(f); }, false);
+          [](std::span<const std::uint8_t> f) { return ximu3::decode(f); }, false, &describe_ximu3);
   }
   throw std::invalid_argument("unknown protocol");
 }

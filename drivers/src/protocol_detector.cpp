@@ -10,6 +10,7 @@ void ProtocolDetector::reset() {
     candidates_.push_back(make_sample_decoder(p, options_));
   winner_.reset();
   bytes_seen_ = 0;
+  streaks_.assign(candidates_.size(), Streak{});
 }
 
 std::optional<Protocol> ProtocolDetector::feed(std::span<const std::uint8_t> bytes, std::int64_t host_receive_ns) {
@@ -21,7 +22,25 @@ std::optional<Protocol> ProtocolDetector::feed(std::span<const std::uint8_t> byt
     ++bytes_seen_;
     for (std::size_t c = 0; c < candidates_.size(); ++c) {
       candidates_[c]->feed(bytes.subspan(i, 1), host_receive_ns);
-      if (candidates_[c]->counters().valid_frames >= kFramesToDecide) {
+      // Valid frames count only in a row: a bad checksum or a frame that does not decode between
+      // them starts the count again (noise makes those; a device's stream hardly ever).
+      const auto& counters = candidates_[c]->counters();
+      Streak& streak = streaks_[c];
+      // MAVLink's CRC-16 is strong, but a stream holds messages of ids imud cannot check, whose
+      // bytes are scanned for starts that then fail their CRC: there only the distance counts.
+      const bool weak_check = candidates_[c]->protocol() != Protocol::mavlink;
+      const std::uint64_t faults =
+          weak_check ? counters.decode_errors + candidates_[c]->framer_counters().bad_checksums : 0;
+      if (faults != streak.faults || ++streak.bytes_since_valid > kMaxBytesBetweenFrames) {
+        streak.faults = faults;
+        streak.in_a_row = 0;
+      }
+      if (counters.valid_frames != streak.valid) {
+        streak.in_a_row += counters.valid_frames - streak.valid;
+        streak.valid = counters.valid_frames;
+        streak.bytes_since_valid = 0;
+      }
+      if (streak.in_a_row >= kFramesToDecide) {
         winner_ = c;
         candidates_[c]->feed(bytes.subspan(i + 1), host_receive_ns);  // the rest goes to the winner only
         return candidates_[c]->protocol();

@@ -1,6 +1,7 @@
 #include "imud/drivers/raw_capture.hpp"
 
 #include "imud/drivers/serial_source.hpp"
+#include "imud/drivers/tlog.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -44,13 +45,27 @@ bool is_raw_capture(const std::string& path) {
          std::string_view(head, sizeof head) == kRawCaptureMagic;
 }
 
-RawCaptureSource::RawCaptureSource(std::string uri_text, const std::string& path, ReplayOptions options)
-    : uri_(std::move(uri_text)), path_(path), options_(options) {
+std::unique_ptr<Source> make_tlog_source(const DeviceUri& uri) {
+  DeviceUri replay = uri;
+  replay.params.clear();
+  for (const auto& [key, value] : uri.params)
+    if (!is_protocol_option(key)) replay.params.emplace(key, value);
+  return std::make_unique<RawCaptureSource>(uri.text, uri.path, parse_replay_options(replay), CaptureFormat::tlog,
+                                            parse_protocol_options(uri));
+}
+
+RawCaptureSource::RawCaptureSource(std::string uri_text, const std::string& path, ReplayOptions options,
+                                   CaptureFormat format, const ProtocolOptions& protocol_options)
+    : uri_(std::move(uri_text)), path_(path), options_(options), protocol_options_(protocol_options), format_(format) {
   if (options_.loop)
     throw std::invalid_argument("device '" + uri_ + "': loop=1 is not supported for raw captures");
   file_.reset(std::fopen(path.c_str(), "rb"));
-  if (!file_)
-    throw std::invalid_argument("device '" + uri_ + "': cannot open " + path + ": " + std::strerror(errno));
+  if (!file_)  // not a mistake in the configuration: a file that is not there (yet) is retried
+    throw std::runtime_error("device '" + uri_ + "': cannot open " + path + ": " + std::strerror(errno));
+  if (format_ == CaptureFormat::tlog) {
+    decoder_ = make_sample_decoder(Protocol::mavlink, protocol_options_);
+    return;
+  }
   std::string header;
   int c = std::fgetc(file_.get());
   for (; c != EOF && c != '\n' && header.size() < 4096; c = std::fgetc(file_.get())) header.push_back(static_cast<char>(c));
@@ -87,6 +102,7 @@ std::string RawCaptureSource::driver() const {
 }
 
 bool RawCaptureSource::next_record() {
+  if (format_ == CaptureFormat::tlog) return read_tlog_record(file_.get(), record_, record_ns_, trailing_bytes_);
   std::uint8_t head[12];
   const std::size_t got = std::fread(head, 1, sizeof head, file_.get());
   if (got == 0) return false;
@@ -108,7 +124,20 @@ bool RawCaptureSource::next_record() {
   return true;
 }
 
-bool RawCaptureSource::pop(fusion::ImuSample& sample) { return decoder_ && decoder_->next_sample(sample); }
+bool RawCaptureSource::pop(fusion::ImuSample& sample) {
+  if (!decoder_ || !decoder_->next_sample(sample)) return false;
+  watch_.on_sample();
+  diagnosis_.reset();
+  return true;
+}
+
+void RawCaptureSource::diagnose_if_due(bool at_end) {
+  // At the end of a short capture that never gave a sample, say so then.
+  if (!watch_.due() && !(at_end && !watch_.samples_seen() && watch_.bytes() > 0 && !diagnosis_)) return;
+  diagnosis_ = diagnose_stream(decoder_.get(), detector_ ? &*detector_ : nullptr, watch_.bytes(), watch_.seconds(),
+                               std::nullopt);
+  replay_log()->warn("{}: {}", uri_, diagnosis_->summary());
+}
 
 ReadStatus RawCaptureSource::read(fusion::ImuSample& sample, std::chrono::milliseconds timeout) {
   while (true) {
@@ -118,6 +147,7 @@ ReadStatus RawCaptureSource::read(fusion::ImuSample& sample, std::chrono::millis
         if (!at_end_ && trailing_bytes_ > 0)
           replay_log()->warn("{}: {} bytes after the last whole record ignored (capture cut short)", uri_,
                              trailing_bytes_);
+        if (!at_end_) diagnose_if_due(true);
         at_end_ = true;
         return ReadStatus::end;
       }
@@ -149,6 +179,8 @@ ReadStatus RawCaptureSource::read(fusion::ImuSample& sample, std::chrono::millis
         replay_log()->info("{}: protocol detected: {}", uri_, protocol_name(*p));
       }
     }
+    watch_.on_bytes(record_.size(), record_ns_);
+    diagnose_if_due(false);
   }
 }
 

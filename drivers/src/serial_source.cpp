@@ -93,6 +93,37 @@ void SerialSource::try_open(std::chrono::steady_clock::time_point now) {
   if (!options_.protocol) {  // auto: detect afresh, a different device may have been plugged in
     decoder_.reset();
     detector_.emplace(options_.protocol_options);
+    protocol_ = -1;
+  }
+  watch_.reset();
+  diagnosis_.reset();
+}
+
+void SerialSource::watch_stream(std::size_t n, std::int64_t host_ns) {
+  watch_.on_bytes(n, host_ns);
+  if (watch_.due()) {
+    diagnosis_ = diagnose_stream(decoder_.get(), detector_ ? &*detector_ : nullptr, watch_.bytes(), watch_.seconds(),
+                                 options_.settings.baud);
+    serial_log()->warn("{}: {}", uri_, diagnosis_->summary());
+  }
+  if (options_.protocol || !decoder_) return;
+  // A detected protocol whose frames stopped validating: another device, another baud rate, or a
+  // decision taken on bytes that only looked like frames. Detect again.
+  const auto valid = decoder_->counters().valid_frames;
+  if (valid != valid_frames_seen_) {
+    valid_frames_seen_ = valid;
+    bytes_since_valid_ = 0;
+    last_valid_ns_ = host_ns;
+    return;
+  }
+  bytes_since_valid_ += n;
+  if (bytes_since_valid_ >= kRedetectBytes &&
+      host_ns - last_valid_ns_ >= std::chrono::duration_cast<std::chrono::nanoseconds>(kRedetectAfter).count()) {
+    serial_log()->warn("{}: no valid {} frame in the last {} bytes; detecting the protocol again", uri_,
+                       protocol_name(decoder_->protocol()), bytes_since_valid_);
+    decoder_.reset();
+    detector_.emplace(options_.protocol_options);
+    protocol_ = -1;
   }
 }
 
@@ -108,6 +139,8 @@ void SerialSource::lost(const std::string& why) {
 bool SerialSource::pop_sample(fusion::ImuSample& sample) {
   if (!decoder_) return false;
   if (!decoder_->next_sample(sample)) return false;
+  watch_.on_sample();
+  diagnosis_.reset();
   const auto& c = decoder_->counters();
   const auto errors = c.decode_errors + decoder_->framer_counters().bad_checksums;
   const auto now = std::chrono::steady_clock::now();
@@ -153,9 +186,13 @@ ReadStatus SerialSource::read(fusion::ImuSample& sample, std::chrono::millisecon
         decoder_ = detector_->take_decoder();
         detector_.reset();
         protocol_ = static_cast<int>(*p);
-        serial_log()->info("{}: protocol detected: {}", uri_, protocol_name(*p));
+        valid_frames_seen_ = decoder_->counters().valid_frames;
+        bytes_since_valid_ = 0;
+        last_valid_ns_ = host_ns;
+        serial_log()->info("{}: protocol detected: {} after {} bytes", uri_, protocol_name(*p), watch_.bytes() + n);
       }
     }
+    watch_stream(n, host_ns);
   }
 }
 

@@ -56,16 +56,30 @@ std::vector<FramerCase> cases() {
   const Bytes signature(13, 0xA5);
   const Bytes signed_with_signature = cat({signed_scaled, signature});
   // A v1 HEARTBEAT (0xFE, len 9, seq, sys, comp, msgid, payload, crc) and an unknown-id v2 frame.
-  const Bytes v1 = {0xFE, 9, 0, 1, 1, 0, 0, 0, 0, 0, 2, 12, 0, 4, 3, 0x12, 0x34};
+  const Bytes v1 = with_mavlink_crc({0xFE, 9, 0, 1, 1, 0, 0, 0, 0, 0, 2, 12, 0, 4, 3}, 50);
   const Bytes unknown_id = with_mavlink_crc({0xFD, 4, 0, 0, 0, 1, 1, 0x2A, 0x01, 0, 1, 2, 3, 4}, 0);
   return {
-      {"wit_one", wit, kWitAccel, {kWitAccel}},
-      {"wit_leading_garbage", wit, cat({garbage, kWitAccel}), {kWitAccel}, 1},  // 55 55 looks like a start
+      // One frame, or two, passes its 8-bit sum but is not yet evidence: frames count from the third
+      // of a back-to-back chain on (witmotion/framer.hpp).
+      {"wit_one_is_not_enough", wit, kWitAccel, {}},
+      {"wit_two_are_not_enough", wit, cat({kWitAccel, kWitGyro}), {}},
+      {"wit_three_back_to_back", wit, cat({kWitAccel, kWitGyro, kWitAngle}), {kWitAccel, kWitGyro, kWitAngle}},
+      {"wit_leading_garbage", wit, cat({garbage, kWitAccel, kWitGyro, kWitAngle}), {kWitAccel, kWitGyro, kWitAngle},
+       1},  // 55 55 looks like a start
       {"wit_back_to_back", wit, cat({kWitTime, kWitAccel, kWitGyro, kWitAngle, kWitMag, kWitQuat}),
        {kWitTime, kWitAccel, kWitGyro, kWitAngle, kWitMag, kWitQuat}},
-      {"wit_bad_checksum_then_good", wit, cat({corrupt_last(kWitAccel), kWitGyro}), {kWitGyro}, 1},
-      {"wit_truncated_then_good", wit, cat({cut(kWitAccel, 6), kWitGyro}), {kWitGyro}, 1},
-      {"wit_trailing_partial", wit, cat({kWitGyro, cut(kWitAccel, 10)}), {kWitGyro}},
+      {"wit_bad_checksum_then_good", wit, cat({corrupt_last(kWitAccel), kWitGyro, kWitAngle, kWitMag}),
+       {kWitGyro, kWitAngle, kWitMag}, 1},
+      {"wit_truncated_then_good", wit, cat({cut(kWitAccel, 6), kWitGyro, kWitAngle, kWitMag}),
+       {kWitGyro, kWitAngle, kWitMag}, 1},
+      {"wit_trailing_partial", wit, cat({kWitGyro, kWitAngle, kWitMag, cut(kWitAccel, 10)}),
+       {kWitGyro, kWitAngle, kWitMag}},
+      // Once locked, a bad frame unlocks: the single good frame after it is not returned.
+      {"wit_lock_lost_at_bad_frame", wit, cat({kWitAccel, kWitGyro, kWitAngle, corrupt_last(kWitMag), kWitGyro}),
+       {kWitAccel, kWitGyro, kWitAngle}, 1},
+      {"wit_ble_packets", wit, cat({kWitBleCombined, kWitBleCombined, kWitBleCombined}),
+       {kWitBleCombined, kWitBleCombined, kWitBleCombined}},
+      {"wit_ble_chain_keeps_to_its_family", wit, cat({kWitBleCombined, kWitAccel, kWitBleCombined}), {}},
       {"mav_one", mav, scaled, {scaled}},
       {"mav_truncated_payload", mav, highres, {highres}},
       {"mav_leading_garbage", mav, cat({garbage, scaled}), {scaled}},
@@ -73,14 +87,16 @@ std::vector<FramerCase> cases() {
       {"mav_bad_crc_then_good", mav, cat({corrupt_last(scaled), highres}), {highres}, 1},
       {"mav_truncated_then_good", mav, cat({cut(scaled, 20), highres}), {highres}, 1},
       {"mav_signed", mav, cat({signed_with_signature, heartbeat}), {signed_with_signature, heartbeat}},
-      {"mav_v1_and_unknown_ids_skipped", mav, cat({v1, unknown_id, scaled}), {scaled}},
+      {"mav_v1_returned_unknown_ids_skipped", mav, cat({v1, unknown_id, scaled}), {v1, scaled}},
+      {"mav_v1_bad_crc", mav, cat({corrupt_last(v1), scaled}), {scaled}, 1},
       {"xio_ascii", xio, ximu3_ascii_inertial(), {ascii_line()}},
       {"xio_binary_unstuffed", xio, kXimu3BinaryInertial, {ximu3_unstuffed_binary()}},
       {"xio_back_to_back", xio, cat({ximu3_ascii_inertial(), kXimu3BinaryInertial, ximu3_ascii_inertial()}),
        {ascii_line(), ximu3_unstuffed_binary(), ascii_line()}},
       {"xio_bad_escape_dropped", xio, cat({Bytes{0xC9, 0xDB, 0x00, 0x0A}, kXimu3BinaryInertial}),
        {ximu3_unstuffed_binary()}, 1},
-      {"wit_among_mavlink", wit, cat({scaled, kWitAccel, highres, kWitGyro, heartbeat}), {kWitAccel, kWitGyro}},
+      {"wit_among_mavlink", wit, cat({scaled, kWitAccel, kWitGyro, kWitAngle, highres, kWitGyro, heartbeat}),
+       {kWitAccel, kWitGyro, kWitAngle}},
       {"mav_among_witmotion", mav, cat({kWitAccel, scaled, kWitGyro, highres, kWitMag}), {scaled, highres}},
   };
 }

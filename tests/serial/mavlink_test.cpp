@@ -7,6 +7,7 @@
 #include "imud/drivers/mavlink/crc.hpp"
 #include "imud/drivers/mavlink/decoder.hpp"
 #include "imud/drivers/mavlink/encoder.hpp"
+#include "imud/drivers/mavlink/framer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -55,6 +56,33 @@ TEST(MavlinkDecode, HighresImuTruncatedPayloadIsZeroFilled) {
   EXPECT_NEAR(*d->temperature_c, 2.0, 1e-6);
 }
 
+TEST(MavlinkDecode, V1FrameOfTheSameMessageDecodesAlike) {
+  // The v2 SCALED_IMU's payload in a v1 frame: 0xFE, len, seq, sysid, compid, msgid (1 byte).
+  const Bytes v2 = mavlink_scaled_imu();
+  Bytes v1 = {0xFE, 22, v2[4], v2[5], v2[6], 26};
+  v1.insert(v1.end(), v2.begin() + 10, v2.begin() + 10 + 22);  // no temperature extension in v1
+  v1 = with_mavlink_crc(v1, 170);
+  const auto d = mav::decode(v1);
+  ASSERT_TRUE(d.ok()) << to_string(d.error());
+  const auto d2 = mav::decode(v2);
+  EXPECT_EQ(d->version, 1);
+  EXPECT_EQ(d->msgid, 26U);
+  EXPECT_EQ(d->seq, d2->seq);
+  EXPECT_EQ(d->time_ticks, d2->time_ticks);
+  EXPECT_EQ(d->accel_m_s2, d2->accel_m_s2);
+  EXPECT_EQ(d->gyro_rad_s, d2->gyro_rad_s);
+  EXPECT_FALSE(d->temperature_c);
+  EXPECT_EQ(mav::describe_frame(v1), "MAVLink 1 SCALED_IMU (26)");
+  // The framer returns it; the same frame with another length byte is no frame at all.
+  mav::MavlinkFramer framer;
+  framer.feed(v1);
+  EXPECT_TRUE(framer.next_frame());
+  Bytes other_length = {0xFE, 23, v2[4], v2[5], v2[6], 26};
+  other_length.insert(other_length.end(), v2.begin() + 10, v2.begin() + 10 + 23);
+  framer.feed(with_mavlink_crc(other_length, 170));
+  EXPECT_FALSE(framer.next_frame());
+}
+
 TEST(MavlinkDecode, ScaledImuV1LengthHasNoTemperature) {
   Bytes f = mavlink_scaled_imu();
   f.resize(10 + 22);  // drop the temperature extension and the CRC
@@ -85,9 +113,12 @@ TEST(MavlinkDecode, RejectsWithReason) {
   Bytes bad = good;
   bad[12] ^= 0x40;
   EXPECT_EQ(mav::decode(bad).error(), DecodeError::bad_checksum);
-  Bytes v1 = good;
+  Bytes start = good;
+  start[0] = 0xFC;
+  EXPECT_EQ(mav::decode(start).error(), DecodeError::bad_start);
+  Bytes v1 = good;  // a v2 frame with a v1 start byte reads as a v1 frame of another length
   v1[0] = 0xFE;
-  EXPECT_EQ(mav::decode(v1).error(), DecodeError::bad_start);
+  EXPECT_EQ(mav::decode(v1).error(), DecodeError::oversized);
   EXPECT_EQ(mav::decode(mavlink_heartbeat()).error(), DecodeError::unsupported_message);
   Bytes flags = good;
   flags[2] = 0x02;

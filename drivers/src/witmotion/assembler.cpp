@@ -15,6 +15,7 @@ unsigned type_bit(const Message& m) {
         if constexpr (std::is_same_v<T, Gyro>) return FrameType::gyro;
         if constexpr (std::is_same_v<T, Angle>) return FrameType::angle;
         if constexpr (std::is_same_v<T, Mag>) return FrameType::mag;
+        if constexpr (std::is_same_v<T, Combined>) return FrameType::gyro;  // not grouped (add())
         return FrameType::quaternion;
       },
       m);
@@ -28,6 +29,7 @@ void WitmotionAssembler::reset() {
   accel_m_s2_.reset();
   gyro_rad_s_.reset();
   mag_uT_.reset();
+  reply_mag_uT_.reset();
 }
 
 std::optional<fusion::ImuSample> WitmotionAssembler::close_group() {
@@ -52,6 +54,22 @@ std::optional<fusion::ImuSample> WitmotionAssembler::close_group() {
 }
 
 std::optional<fusion::ImuSample> WitmotionAssembler::add(const Message& message, std::int64_t host_receive_ns) {
+  // The Bluetooth family: a 0x61 packet is a whole sample; register replies come when asked for,
+  // between packets, so the latest magnetometer reply goes with the next sample (once).
+  if (const auto* c = std::get_if<Combined>(&message)) {
+    fusion::ImuSample s;
+    s.timestamp_ns = host_receive_ns;
+    s.host_receive_ns = host_receive_ns;
+    s.gyro_rad_s = c->gyro_rad_s;
+    s.accel_m_s2 = c->accel_m_s2;
+    s.mag_uT = reply_mag_uT_;
+    reply_mag_uT_.reset();
+    return s;
+  }
+  if (const auto* m = std::get_if<Mag>(&message); m && m->register_reply) {
+    reply_mag_uT_ = m->mag_uT;
+    return std::nullopt;
+  }
   std::optional<fusion::ImuSample> out;
   const unsigned bit = type_bit(message);
   if (seen_mask_ & bit) out = close_group();  // the next group has started

@@ -7,13 +7,19 @@
 // turns false and read() keeps returning ReadStatus::timeout while it reopens the port with backoff
 // (0.1 s doubling to 5 s). The state change is logged once (logger "serial"); a port that does not
 // exist is reported once, not on every retry. With protocol=auto the detector runs on the first
-// bytes after every (re)open and driver() names the protocol once found ("serial" before).
+// bytes after every (re)open and driver() names the protocol once found ("serial" before); when the
+// detected protocol's frames stop validating (kRedetectBytes bytes and kRedetectAfter without one),
+// it is logged and detection starts again.
+//
+// Bytes but no samples for a few seconds after an open: logged once (a warning with the
+// StreamDiagnosis) and kept in no_samples() until samples come.
 
 #include "imud/drivers/device_uri.hpp"
 #include "imud/drivers/protocol.hpp"
 #include "imud/drivers/protocol_detector.hpp"
 #include "imud/drivers/serial_port.hpp"
 #include "imud/drivers/source.hpp"
+#include "imud/drivers/stream_diagnosis.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -54,8 +60,14 @@ class SerialSource final : public Source {
   void set_raw_sink(RawSink sink) override { raw_sink_ = std::move(sink); }
   /// Times the port was (re)opened successfully.
   std::uint64_t opens() const { return opens_.load(); }
+  const StreamDiagnosis* no_samples() const override { return diagnosis_ ? &*diagnosis_ : nullptr; }
+
+  static constexpr std::uint64_t kRedetectBytes = 4096;
+  static constexpr std::chrono::seconds kRedetectAfter{2};
 
  private:
+  /// After bytes were fed: the diagnosis when due, and the fall-back to detection.
+  void watch_stream(std::size_t n, std::int64_t host_ns);
   void try_open(std::chrono::steady_clock::time_point now);
   void lost(const std::string& why);
   bool pop_sample(fusion::ImuSample& sample);
@@ -75,6 +87,12 @@ class SerialSource final : public Source {
   std::string last_error_;
   std::uint64_t last_reported_errors_ = 0;
   std::chrono::steady_clock::time_point last_error_log_{};
+  NoSampleWatch watch_;
+  std::optional<StreamDiagnosis> diagnosis_;
+  // protocol=auto after a decision: when the decoder last made a valid frame.
+  std::uint64_t valid_frames_seen_ = 0;
+  std::uint64_t bytes_since_valid_ = 0;
+  std::int64_t last_valid_ns_ = 0;
 };
 
 std::unique_ptr<Source> make_serial_source(const DeviceUri& uri);

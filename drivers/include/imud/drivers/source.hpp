@@ -12,6 +12,8 @@
 
 namespace imud::drivers {
 
+struct StreamDiagnosis;  // stream_diagnosis.hpp
+
 enum class ReadStatus {
   sample,   // `sample` holds a new measurement
   timeout,  // nothing arrived within the timeout; call again
@@ -38,6 +40,11 @@ class Source {
   using RawSink = std::function<void(std::int64_t receive_ns, std::span<const std::uint8_t> bytes)>;
   /// Sources without a byte stream (simulator, replays) ignore it.
   virtual void set_raw_sink(RawSink sink) { (void)sink; }
+
+  /// Why a byte-stream device delivers bytes but no samples, once it has done so for a few seconds
+  /// (stream_diagnosis.hpp); null while it is fine and for sources without a byte stream. Valid
+  /// until the next read(); reader thread only.
+  virtual const StreamDiagnosis* no_samples() const { return nullptr; }
 };
 
 }  // namespace imud::drivers

@@ -1,6 +1,6 @@
 #pragma once
 // Turns decoded MAVLink IMU messages into ImuSamples. A flight controller may send several IMUs
-// (ArduPilot: SCALED_IMU, SCALED_IMU2, SCALED_IMU3; PX4: HIGHRES_IMU per instance) and mixing
+// (ArduPilot: RAW_IMU, SCALED_IMU2, SCALED_IMU3; PX4: HIGHRES_IMU per instance) and mixing
 // them would feed one tracker three sensors. So the assembler follows one stream: the (sysid,
 // compid, msgid) given in the options, or else the first IMU message it sees; the others are
 // counted and ignored. Device times are unwrapped (time_boot_ms is a u32 that wraps after 49 days).
@@ -15,7 +15,7 @@
 namespace imud::drivers::mavlink {
 
 struct AssemblerOptions {
-  std::optional<std::uint32_t> msgid;  // 26, 105, 116 or 129; nullopt: the first seen
+  std::optional<std::uint32_t> msgid;  // 26, 27, 105, 116 or 129; nullopt: the first seen
   std::optional<std::uint8_t> sysid;
   std::optional<std::uint8_t> compid;
 };

@@ -9,6 +9,8 @@
 // dropped. The sample's time is the host receive time of the gyro frame (the protocol has no device
 // clock worth using: 0x50 is a settable calendar time with ms resolution); smoothing host times is
 // a later stage's job (HostTimeSmoother).
+// The Bluetooth family's 0x61 packet is a whole sample by itself; its magnetometer comes in register
+// replies (0x71), each attached to the next sample.
 
 #include "imud/drivers/witmotion/decoder.hpp"
 #include "imud/fusion/imu_sample.hpp"
@@ -35,6 +37,7 @@ class WitmotionAssembler {
   unsigned seen_mask_ = 0;      // bit (type − 0x50) for each frame type in the current group
   unsigned expected_mask_ = 0;  // the previous complete group's types
   std::optional<Eigen::Vector3d> accel_m_s2_, gyro_rad_s_, mag_uT_;
+  std::optional<Eigen::Vector3d> reply_mag_uT_;  // Bluetooth family: the latest unused reply
   std::int64_t gyro_host_ns_ = 0;
   std::optional<Quaternion> device_quaternion_;
   std::uint64_t groups_without_gyro_ = 0;

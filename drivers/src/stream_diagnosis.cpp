@@ -1,0 +1,63 @@
+#include "imud/drivers/stream_diagnosis.hpp"
+
+#include "imud/drivers/protocol_detector.hpp"
+
+#include <cstdio>
+
+namespace imud::drivers {
+
+namespace {
+
+void add_counts(StreamDiagnosis& d, const SampleDecoder& decoder) {
+  d.valid_frames += decoder.counters().valid_frames;
+  d.bad_checksums += decoder.framer_counters().bad_checksums;
+  for (const auto& [kind, n] : decoder.unused_frames()) d.unused_frames[kind] += n;
+}
+
+}  // namespace
+
+StreamDiagnosis diagnose_stream(const SampleDecoder* decoder, const ProtocolDetector* detector, std::uint64_t bytes,
+                                double seconds, std::optional<int> baud) {
+  StreamDiagnosis d;
+  d.bytes = bytes;
+  d.seconds = seconds;
+  d.bytes_per_s = seconds > 0 ? static_cast<double>(bytes) / seconds : 0.0;
+  if (decoder) {
+    d.protocol = std::string(protocol_name(decoder->protocol()));
+    add_counts(d, *decoder);
+  } else if (detector) {
+    for (const auto& c : detector->candidates())
+      if (c) add_counts(d, *c);
+  }
+  const std::string at_baud = baud ? " at " + std::to_string(*baud) + " baud" : "";
+  if (d.valid_frames == 0) {
+    d.hint = "no valid frame of " + (d.protocol.empty() ? std::string("any protocol") : d.protocol) + at_baud +
+             ": if the device is one imud speaks, its baud rate probably differs (WitMotion: 9600 or 115200, "
+             "MAVLink: 57600 or 115200, x-IMU3 over USB: any)";
+  } else if (!d.unused_frames.empty()) {
+    d.hint = "the device sends frames imud recognises but none with IMU data: enable its IMU messages "
+             "(MAVLink: HIGHRES_IMU, SCALED_IMU*, RAW_IMU; WitMotion: acceleration and angular velocity output)";
+  }
+  return d;
+}
+
+std::string StreamDiagnosis::summary() const {
+  char head[160];
+  std::snprintf(head, sizeof head, "no samples from %llu bytes in %.1f s (%.0f B/s)",
+                static_cast<unsigned long long>(bytes), seconds, bytes_per_s);
+  std::string s = head;
+  s += protocol.empty() ? "; protocol not detected" : "; protocol " + protocol;
+  s += "; " + std::to_string(valid_frames) + " valid frames, " + std::to_string(bad_checksums) + " bad checksums";
+  if (!unused_frames.empty()) {
+    s += "; not used:";
+    bool first = true;
+    for (const auto& [kind, n] : unused_frames) {
+      s += (first ? " " : ", ") + kind + " ×" + std::to_string(n);
+      first = false;
+    }
+  }
+  if (!hint.empty()) s += "; " + hint;
+  return s;
+}
+
+}  // namespace imud::drivers
