@@ -3,6 +3,7 @@ add_library(imud_daemon_core
   lib/gpsd_protocol.cpp
   lib/report.cpp
   lib/listen_address.cpp
+  lib/protocol_session.cpp
   lib/client_session.cpp
   lib/server.cpp
   lib/config.cpp

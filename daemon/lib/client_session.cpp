@@ -1,9 +1,11 @@
 #include "client_session.hpp"
 
+#include "log_text.hpp"
 #include "server.hpp"
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <cmath>
 
 namespace imud::daemon {
@@ -14,6 +16,11 @@ namespace {
 constexpr std::size_t kMaxBuffersPerWrite = 64;
 // Room for a whole ATT line (about 450 characters with every key) in one allocation.
 constexpr std::size_t kLineCapacity = 640;
+
+std::uint64_t next_serial() {
+  static std::atomic<std::uint64_t> n{0};
+  return ++n;
+}
 
 std::shared_ptr<spdlog::logger> client_log() {
   static auto log = spdlog::get("client") ? spdlog::get("client") : spdlog::default_logger();
@@ -44,11 +51,13 @@ std::shared_ptr<const std::string> ReportLines::imu(bool timing) {
   return slot;
 }
 
-ClientSession::ClientSession(Server& server, asio::ip::tcp::socket socket, std::size_t device_count)
+ClientSession::ClientSession(Server& server, asio::ip::tcp::socket socket)
     : server_(server),
       socket_(std::move(socket)),
-      splitter_(server.options().max_request_bytes),
-      decimator_(device_count) {
+      idle_timer_(socket_.get_executor()),
+      protocol_(server.registry(), server.stats(),
+                ProtocolLimits{server.options().max_request_bytes, server.options().max_bad_requests}),
+      serial_(next_serial()) {
   std::error_code ec;
   const auto remote = socket_.remote_endpoint(ec);
   peer_ = ec ? std::string("?") : remote.address().to_string() + ":" + std::to_string(remote.port());
@@ -56,7 +65,18 @@ ClientSession::ClientSession(Server& server, asio::ip::tcp::socket socket, std::
 
 void ClientSession::start() {
   send(version_object());
+  start_idle_timer();
   read();
+}
+
+void ClientSession::start_idle_timer() {
+  const auto idle = server_.options().idle_timeout;
+  if (idle <= std::chrono::milliseconds::zero()) return;
+  idle_timer_.expires_after(idle);
+  idle_timer_.async_wait([self = shared_from_this()](std::error_code ec) {
+    if (ec || self->closed_ || self->protocol_.spoke()) return;
+    self->server_.session_closed(self, CloseReason::idle);
+  });
 }
 
 void ClientSession::read() {
@@ -66,8 +86,8 @@ void ClientSession::read() {
       self->server_.session_closed(self, CloseReason::peer);
       return;
     }
-    self->splitter_.feed(std::string_view(self->read_buffer_.data(), n));
-    while (auto request = self->splitter_.next()) {
+    self->protocol_.feed(std::string_view(self->read_buffer_.data(), n));
+    while (auto request = self->protocol_.next_request()) {
       self->handle_request(*request);
       if (self->closed_) return;
     }
@@ -76,60 +96,24 @@ void ClientSession::read() {
 }
 
 void ClientSession::handle_request(const std::string& text) {
-  const Request r = parse_request(text, server_.options().max_request_bytes);
-  client_log()->debug("{}: request {}", peer_, text.substr(0, kMaxRequestLength));
-  if (r.kind == Request::Kind::error) {
-    server_.bad_request(*this, r.error);
-    if (++bad_requests_in_a_row_ >= server_.options().max_bad_requests) {
-      // Closed at once: a last ERROR queued now would be cut off by the close, and each bad
-      // request before this one had its own.
-      server_.session_closed(shared_from_this(), CloseReason::bad_requests);
-      return;
-    }
-  } else {
-    bad_requests_in_a_row_ = 0;
+  client_log()->debug("{}: request {}", peer_, printable(text.substr(0, kMaxRequestLength)));
+  const ProtocolSession::Outcome out = protocol_.handle(text);
+  if (out.error) server_.bad_request(*this, *out.error);
+  if (out.hang_up) {
+    server_.session_closed(shared_from_this(), CloseReason::bad_requests);
+    return;
   }
-  switch (r.kind) {
-    case Request::Kind::error:
-      send(error_object(r.error));
-      break;
-    case Request::Kind::stats:
-      send(stats_object(server_.stats()));
-      break;
-    case Request::Kind::version:
-      send(version_object());
-      break;
-    case Request::Kind::devices:
-      send(devices_object(server_.devices()));
-      break;
-    case Request::Kind::watch: {
-      const bool was_streaming = policy_.streaming();
-      policy_ = apply_watch(policy_, r.watch);
-      if (r.watch.rate_hz || (policy_.streaming() && !was_streaming)) decimator_.restart();
-      send(devices_object(server_.devices()));
-      send(watch_object(policy_));
-      // Attitude has no standard NMEA sentence that gpsd's clients read, so imud speaks JSON only;
-      // a client that asked for NMEA is told so instead of waiting for a stream that never comes.
-      if (r.watch.nmea || (policy_.enable && !policy_.json))
-        send(error_object("imud streams JSON only: NMEA output is not supported; send \"json\":true"));
-      break;
-    }
-    case Request::Kind::poll:
-      send(poll_object(server_.devices(), server_.latest_reports(), policy_));
-      break;
+  for (const auto& reply : out.replies) {
+    if (!enqueue(std::make_shared<const std::string>(to_line(reply)))) return;
   }
+  flush();
 }
 
-bool ClientSession::wants_device(const std::string& path) const { return !policy_.device || *policy_.device == path; }
-
 void ClientSession::offer(std::size_t device, const Report& report, ReportLines& lines) {
-  if (closed_ || !policy_.streaming()) return;
-  if (!report.estimate && !policy_.imu) return;
-  if (policy_.device && (device >= server_.devices().size() || server_.devices()[device].path != *policy_.device))
-    return;
-  if (!decimator_.due(device, report.sample.timestamp_ns, policy_.rate_hz)) return;
-  if (policy_.imu && !enqueue(lines.imu(policy_.timing))) return;
-  if (report.estimate) enqueue(lines.att(policy_.frame, policy_.timing));
+  if (closed_ || !protocol_.wants(device, report)) return;
+  const WatchPolicy& policy = protocol_.policy();
+  if (policy.imu && !enqueue(lines.imu(policy.timing))) return;
+  if (report.estimate) enqueue(lines.att(policy.frame, policy.timing));
 }
 
 void ClientSession::flush() {
@@ -137,7 +121,7 @@ void ClientSession::flush() {
 }
 
 void ClientSession::announce_device(const DeviceInfo& device) {
-  if (closed_ || !policy_.streaming() || !wants_device(device.path)) return;
+  if (closed_ || !protocol_.wants_announcement(device)) return;
   send(device_object(device));
 }
 
@@ -180,6 +164,7 @@ void ClientSession::write_queued() {
 void ClientSession::close() {
   if (closed_) return;
   closed_ = true;
+  idle_timer_.cancel();
   std::error_code ec;
   socket_.shutdown(asio::ip::tcp::socket::shutdown_both, ec);
   socket_.close(ec);

@@ -2,7 +2,7 @@
 // One connected client: reads requests, holds its watch policy, and writes queued lines.
 
 #include "gpsd_protocol.hpp"
-#include "report_decimator.hpp"
+#include "protocol_session.hpp"
 #include "report.hpp"
 
 #include <asio.hpp>
@@ -33,7 +33,7 @@ class ReportLines {
 
 class ClientSession : public std::enable_shared_from_this<ClientSession> {
  public:
-  ClientSession(Server& server, asio::ip::tcp::socket socket, std::size_t device_count);
+  ClientSession(Server& server, asio::ip::tcp::socket socket);
   void start();
   /// Offers one report; queues what the policy asks for, honouring the rate limit. Nothing is
   /// written until flush().
@@ -45,31 +45,35 @@ class ClientSession : public std::enable_shared_from_this<ClientSession> {
   void announce_device(const DeviceInfo& device);
   void close();
   const std::string& peer() const { return peer_; }
+  /// Whether the client has sent a request yet.
+  bool spoke() const { return protocol_.spoke(); }
+  /// Order of connection (smaller: connected earlier).
+  std::uint64_t serial() const { return serial_; }
   std::size_t queued() const { return queue_.size(); }
 
  private:
   void read();
   void handle_request(const std::string& text);
+  /// Closes the client if it has not sent a request when the idle time is up.
+  void start_idle_timer();
   /// Queues a line; false when the queue was full and the session dropped itself.
   bool enqueue(std::shared_ptr<const std::string> line);
   /// Queues and writes at once (replies, DEVICE announcements).
   void send(const nlohmann::ordered_json& object);
   void write_queued();
-  bool wants_device(const std::string& path) const;
 
   Server& server_;
   asio::ip::tcp::socket socket_;
   std::string peer_;
+  asio::steady_timer idle_timer_;
   std::array<char, 512> read_buffer_{};
-  RequestSplitter splitter_;
-  WatchPolicy policy_;
-  ReportDecimator decimator_;
+  ProtocolSession protocol_;
   std::deque<std::shared_ptr<const std::string>> queue_;
   std::vector<asio::const_buffer> write_buffers_;
   std::size_t in_flight_ = 0;
-  int bad_requests_in_a_row_ = 0;
   bool writing_ = false;
   bool closed_ = false;
+  std::uint64_t serial_;
 };
 
 }  // namespace imud::daemon

@@ -169,7 +169,7 @@ class Reader {
   }
 
   HttpOptions http(const toml::table& t) const {
-    check_keys(t, "http.", {"listen", "root", "modules", "queue_limit", "max_browsers"});
+    check_keys(t, "http.", {"listen", "root", "modules", "queue_limit", "max_browsers", "max_connections", "allowed_origins"});
     HttpOptions h;
     if (const auto* l = t.get("listen")) h.listen = listen(*l, "http.listen");
     if (const auto* r = t.get("root")) h.web_root = string(*r, "http.root");
@@ -178,6 +178,13 @@ class Reader {
       h.queue_limit = static_cast<std::size_t>(integer(*q, "http.queue_limit", 1, 1 << 20));
     if (const auto* m = t.get("max_browsers"))
       h.max_browsers = static_cast<std::size_t>(integer(*m, "http.max_browsers", 1, 1 << 12));
+    if (const auto* m = t.get("max_connections"))
+      h.max_connections = static_cast<std::size_t>(integer(*m, "http.max_connections", 1, 1 << 16));
+    if (const auto* o = t.get("allowed_origins")) {
+      const auto* list = o->as_array();
+      if (!list) fail(o->source(), "http.allowed_origins", "expected an array of origins such as \"http://host:port\"");
+      for (const auto& origin : *list) h.allowed_origins.push_back(string(origin, "http.allowed_origins"));
+    }
     return h;
   }
 
@@ -251,7 +258,8 @@ class Reader {
       }
       if (k == "clients") {
         const auto& cl = table(n, key);
-        check_keys(cl, "clients.", {"queue_limit", "send_buffer_bytes", "max", "max_request_bytes", "max_bad_requests"});
+        check_keys(cl, "clients.", {"queue_limit", "send_buffer_bytes", "max", "max_request_bytes", "max_bad_requests",
+                                         "idle_timeout_s"});
         if (const auto* q = cl.get("queue_limit"))
           c.server.client_queue_limit = static_cast<std::size_t>(integer(*q, "clients.queue_limit", 1, 1 << 24));
         if (const auto* s = cl.get("send_buffer_bytes"))
@@ -261,6 +269,8 @@ class Reader {
           c.server.max_request_bytes = static_cast<std::size_t>(integer(*r, "clients.max_request_bytes", 64, 1 << 20));
         if (const auto* b = cl.get("max_bad_requests"))
           c.server.max_bad_requests = static_cast<int>(integer(*b, "clients.max_bad_requests", 1, 1 << 20));
+        if (const auto* i = cl.get("idle_timeout_s"))
+          c.server.idle_timeout = std::chrono::seconds(integer(*i, "clients.idle_timeout_s", 0, 86400));
       }
       if (k == "http") c.http = http(table(n, key));
       if (k == "mqtt") c.mqtt = mqtt(table(n, key));

@@ -1,5 +1,7 @@
 #include "device_runner.hpp"
 
+#include "imud/drivers/log_budget.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -145,7 +147,7 @@ bool DeviceRunner::stream() {
   if (source_->connected()) announce(true);
 
   std::uint64_t dropped_logged = 0;
-  auto last_drop_log = std::chrono::steady_clock::time_point{};
+  LogBudget drop_log(1, std::chrono::seconds(1));  // each line has the totals so far
   bool ended = false;
   std::shared_ptr<ReportBatch> batch;
   try {
@@ -182,14 +184,12 @@ bool DeviceRunner::stream() {
         }
         const auto& counters = tracker->counters();
         if (counters.dropped() > dropped_logged) {
-          const auto now = std::chrono::steady_clock::now();
-          if (now - last_drop_log >= std::chrono::seconds(1)) {  // rate-limited: at most once a second
+          if (drop_log.allow()) {
             device_log()->warn(
                 "{}: {} samples dropped so far (non-finite gyro {}, implausible gyro {}, repeated time {}, "
                 "time backwards {})",
                 path_, counters.dropped(), counters.dropped_nonfinite_gyro, counters.dropped_implausible_gyro,
                 counters.dropped_duplicate_time, counters.dropped_backward_time);
-            last_drop_log = now;
             dropped_logged = counters.dropped();
           }
         }

@@ -47,6 +47,13 @@ std::optional<bool> read_bool(const json& v) {
   return std::nullopt;
 }
 
+/// 0.01, 1000000: a number as a person writes it.
+std::string shortest(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.15g", v);
+  return text;
+}
+
 Request parse_watch_body(std::string_view body) {
   Request r;
   r.kind = Request::Kind::watch;
@@ -64,9 +71,14 @@ Request parse_watch_body(std::string_view body) {
       if (key == "imu") r.watch.imu = b;
       if (key == "timing") r.watch.timing = b;
     } else if (key == "rate") {
-      if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0)
-        return error_request("WATCH: 'rate' must be a number of Hz >= 0 (0 = no limit)");
-      r.watch.rate_hz = value.get<double>();
+      if (!value.is_number()) return error_request("WATCH: 'rate' must be a number of Hz >= 0 (0 = no limit)");
+      const double rate_hz = value.get<double>();
+      // Below the minimum the interval between reports would overflow the nanosecond clock, above
+      // the maximum it would round to nothing: both would stream at full rate, unasked.
+      if (rate_hz != 0 && !(rate_hz >= kMinWatchRateHz && rate_hz <= kMaxWatchRateHz))
+        return error_request("WATCH: 'rate' = " + value.dump() + " is out of range: 0 (no limit) or " +
+                             shortest(kMinWatchRateHz) + ".." + shortest(kMaxWatchRateHz) + " Hz");
+      r.watch.rate_hz = rate_hz;
     } else if (key == "frame") {
       const std::string f = value.is_string() ? value.get<std::string>() : std::string{};
       if (f == "ENU" || f == "enu")

@@ -30,6 +30,10 @@ struct WatchPolicy {
   bool streaming() const { return enable && json; }
 };
 
+/// The range of WATCH "rate" besides 0 (no limit): one report in 100 s up to one every 1 µs.
+inline constexpr double kMinWatchRateHz = 0.01;
+inline constexpr double kMaxWatchRateHz = 1e6;
+
 /// The fields a ?WATCH={...} request set; absent fields leave the policy as it was.
 struct WatchChange {
   std::optional<bool> enable, json, imu, timing;

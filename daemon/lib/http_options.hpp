@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace imud::daemon {
 
@@ -24,6 +25,13 @@ struct HttpOptions {
   /// Live displays (WebSockets) at once; one more is answered 503. A display is a human watching:
   /// dozens at once means something else is connecting.
   std::size_t max_browsers = 32;
+  /// HTTP connections at once that are not (yet) live displays: page loads, keep-alive
+  /// connections, handshakes. One more is answered 503 and closed, so idle connections cannot use
+  /// up the process's file descriptors.
+  std::size_t max_connections = 64;
+  /// Origins allowed to open the live stream (/ws) besides the page's own, as a browser sends them
+  /// ("http://host:port"): a page served from elsewhere that embeds the stream.
+  std::vector<std::string> allowed_origins;
 };
 
 /// The directories compiled in as defaults (the source tree), used where the options leave them empty.

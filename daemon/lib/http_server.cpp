@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -18,6 +19,25 @@ using tcp = net::ip::tcp;
 namespace {
 
 constexpr auto kStatsInterval = std::chrono::seconds(1);
+// Out of descriptors, accepting again at once fails again at once: wait this long.
+constexpr auto kAcceptRetry = std::chrono::milliseconds(100);
+
+bool out_of_descriptors(const boost::system::error_code& ec) {
+  return ec == boost::system::errc::too_many_files_open || ec == boost::system::errc::too_many_files_open_in_system ||
+         ec == net::error::no_buffer_space || ec == boost::system::errc::not_enough_memory;
+}
+
+/// One short response into an empty send buffer: written at once or not at all, never waited for.
+void refuse(tcp::socket& socket, std::size_t max_connections) {
+  const std::string text = "too many connections (at most " + std::to_string(max_connections) + ")\n";
+  const std::string response = "HTTP/1.1 503 Service Unavailable\r\nContent-Type: text/plain; charset=utf-8\r\n"
+                               "Content-Length: " + std::to_string(text.size()) + "\r\nConnection: close\r\n\r\n" + text;
+  boost::system::error_code ec;
+  socket.non_blocking(true, ec);
+  socket.write_some(net::buffer(response), ec);
+  socket.shutdown(tcp::socket::shutdown_both, ec);
+  socket.close(ec);
+}
 
 std::shared_ptr<spdlog::logger> web_log() {
   static auto l = spdlog::get("web") ? spdlog::get("web") : spdlog::default_logger();
@@ -30,31 +50,57 @@ std::string default_web_root() { return IMUD_WEB_ROOT; }
 std::string default_modules_root() { return IMUD_NODE_MODULES; }
 
 struct HttpServer::Impl {
-  // Declared first so it is destroyed last: everything below holds sockets or timers on it.
+  HttpOptions options;
+  // Before the loop, so it outlives it: the connections the loop still holds at the end tell the
+  // hub they are gone when they are destroyed.
+  WebHub hub;
+  HttpSite site;
+  // Before everything below, so it is destroyed after them: they hold sockets or timers on it.
   net::io_context io{1};
   tcp::acceptor acceptor{io};
   net::steady_timer stats_timer{io};
-  HttpOptions options;
-  HttpRoots roots;
-  WebHub hub;
+  net::steady_timer accept_retry{io};
   std::thread thread;
   std::atomic<std::size_t> in_flight{0};
   std::atomic<std::uint64_t> dropped{0};
+  std::mutex dropped_log_mutex;  // publish() runs on the reader threads
+  LogBudget dropped_log{1, std::chrono::seconds(10)};
+  std::uint64_t connections_refused = 0;
   bool stopped = false;
 
   Impl(HttpOptions o, std::vector<DeviceInfo> devices)
       : options(std::move(o)),
-        roots{options.web_root.empty() ? default_web_root() : options.web_root,
-              options.modules_root.empty() ? default_modules_root() : options.modules_root},
-        hub(std::move(devices), options.queue_limit, options.max_browsers) {}
+        hub(std::move(devices), options.queue_limit, options.max_browsers),
+        site{options.web_root.empty() ? default_web_root() : options.web_root,
+             options.modules_root.empty() ? default_modules_root() : options.modules_root, options.allowed_origins} {}
 
   void accept() {
     acceptor.async_accept([this](boost::system::error_code ec, tcp::socket socket) {
       if (!acceptor.is_open()) return;
-      if (!ec)
-        std::make_shared<HttpSession>(std::move(socket), hub, roots)->start();
-      else
-        web_log()->warn("accept failed: {}", ec.message());
+      if (!ec && hub.http_connections() >= options.max_connections) {
+        refuse(socket, options.max_connections);
+        ++connections_refused;
+        if (hub.drop_log.allow())
+          web_log()->warn("HTTP connection refused: {} open already ({} refused so far){}", options.max_connections,
+                          connections_refused, hub.drop_log.not_logged());
+      } else if (!ec) {
+        std::make_shared<HttpSession>(std::move(socket), hub, site)->start();
+      } else if (out_of_descriptors(ec)) {
+        // Accepting again at once would fail again at once: shed the oldest idle connection and
+        // wait a little.
+        const bool shed = hub.shed_oldest_idle_http();
+        if (hub.accept_log.allow())
+          web_log()->warn("accept failed: {}; {}, accepting again in {} ms{}", ec.message(),
+                          shed ? "closed the oldest idle HTTP connection" : "no idle HTTP connection to close",
+                          kAcceptRetry.count(), hub.accept_log.not_logged());
+        accept_retry.expires_after(kAcceptRetry);
+        accept_retry.async_wait([this](boost::system::error_code wait_ec) {
+          if (!wait_ec && acceptor.is_open()) accept();
+        });
+        return;
+      } else if (hub.accept_log.allow()) {
+        web_log()->warn("accept failed: {}{}", ec.message(), hub.accept_log.not_logged());
+      }
       accept();
     });
   }
@@ -116,8 +162,10 @@ void HttpServer::start() {
 void HttpServer::publish(std::size_t device, std::shared_ptr<const ReportBatch> batch) {
   Impl* impl = impl_.get();
   if (impl->in_flight.load(std::memory_order_relaxed) >= kMaxBatchesInFlight) {
-    if (impl->dropped.fetch_add(1, std::memory_order_relaxed) % 1000 == 0)
-      web_log()->warn("web server behind: {} batches dropped so far", impl->dropped.load());
+    const auto dropped = impl->dropped.fetch_add(1, std::memory_order_relaxed) + 1;
+    const std::lock_guard lock(impl->dropped_log_mutex);
+    if (impl->dropped_log.allow())
+      web_log()->warn("web server behind: {} batches dropped so far{}", dropped, impl->dropped_log.not_logged());
     return;
   }
   impl->in_flight.fetch_add(1, std::memory_order_relaxed);
@@ -143,6 +191,7 @@ void HttpServer::stop() {
       boost::system::error_code ec;
       impl->acceptor.close(ec);
       impl->stats_timer.cancel();
+      impl->accept_retry.cancel();
       impl->hub.close_all();
       impl->io.stop();
     });

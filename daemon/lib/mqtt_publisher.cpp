@@ -1,5 +1,6 @@
 #include "mqtt_publisher.hpp"
 
+#include "imud/drivers/log_budget.hpp"
 #include "mqtt_outbox.hpp"
 #include "mqtt_topics.hpp"
 #include "report_decimator.hpp"
@@ -96,7 +97,7 @@ struct MqttPublisher::Impl {
 
   std::atomic<std::uint64_t> published{0}, dropped_not_connected{0}, dropped_rejected{0}, connections{0};
   std::uint64_t dropped_logged = 0;
-  Clock::time_point last_drop_log{};
+  LogBudget drop_log{1, kDropLogInterval};  // each line has the total so far
   Clock::time_point disconnected_at = Clock::now();
   std::uint64_t dropped_at_disconnect = 0;
   std::string last_failure;  // the net thread logs each distinct reason once
@@ -329,11 +330,10 @@ struct MqttPublisher::Impl {
 
   void log_drops() {
     const std::uint64_t dropped = outbox.dropped_reports();
-    if (dropped <= dropped_logged || Clock::now() - last_drop_log < kDropLogInterval) return;
+    if (dropped <= dropped_logged || !drop_log.allow()) return;
     mqtt_log()->warn("{}: not keeping up: {} reports dropped so far (queue of {} full)", broker_url(), dropped,
                      options.queue_limit);
     dropped_logged = dropped;
-    last_drop_log = Clock::now();
   }
 
   Clock::time_point stop_pub_deadline{};

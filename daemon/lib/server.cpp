@@ -1,6 +1,7 @@
 #include "server.hpp"
 
 #include "client_session.hpp"
+#include "log_text.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -14,27 +15,17 @@ std::shared_ptr<spdlog::logger> daemon_log() {
   return l;
 }
 
-/// " (N similar lines not logged)" when the budget held some back since its last line.
-std::string not_logged(LogBudget& budget) {
-  const auto n = budget.take_suppressed();
-  return n == 0 ? std::string() : " (" + std::to_string(n) + " similar lines not logged)";
+// Out of descriptors, accepting again at once fails again at once: wait this long.
+constexpr auto kAcceptRetry = std::chrono::milliseconds(100);
+
+bool out_of_descriptors(const std::error_code& ec) {
+  return ec == std::errc::too_many_files_open || ec == std::errc::too_many_files_open_in_system ||
+         ec == asio::error::no_buffer_space || ec == std::errc::not_enough_memory;
 }
 }  // namespace
 
-nlohmann::ordered_json stats_object(const ServerStats& s) {
-  return nlohmann::ordered_json{{"class", "STATS"},
-                                {"clients", s.clients_now},
-                                {"clients_accepted", s.clients_accepted},
-                                {"clients_refused", s.clients_refused},
-                                {"clients_dropped_slow", s.clients_dropped_slow},
-                                {"clients_dropped_bad", s.clients_dropped_bad},
-                                {"clients_disconnected", s.clients_disconnected},
-                                {"requests_bad", s.requests_bad},
-                                {"reports_in", s.reports_in}};
-}
-
 Server::Server(asio::io_context& io, ServerOptions options, std::vector<DeviceInfo> devices)
-    : io_(io), options_(std::move(options)), devices_(std::move(devices)), latest_(devices_.size()) {
+    : io_(io), options_(std::move(options)), registry_(std::move(devices)) {
   asio::ip::tcp::resolver resolver(io_);
   for (const auto& address : options_.listen) {
     std::error_code ec;
@@ -50,6 +41,7 @@ Server::Server(asio::io_context& io, ServerOptions options, std::vector<DeviceIn
     if (!ec) acceptor->listen(asio::socket_base::max_listen_connections, ec);
     if (ec) throw std::runtime_error("listen " + address.text() + ": " + ec.message());
     acceptors_.push_back(std::move(acceptor));
+    accept_retry_.push_back(std::make_unique<asio::steady_timer>(io_));
   }
   for (std::size_t i = 0; i < acceptors_.size(); ++i) accept(i);
 }
@@ -76,25 +68,47 @@ void Server::accept(std::size_t index) {
       socket.set_option(asio::ip::tcp::no_delay(true), opt_ec);
       if (options_.client_send_buffer_bytes > 0)
         socket.set_option(asio::socket_base::send_buffer_size(options_.client_send_buffer_bytes), opt_ec);
-      auto session = std::make_shared<ClientSession>(*this, std::move(socket), devices_.size());
+      auto session = std::make_shared<ClientSession>(*this, std::move(socket));
       sessions_.insert(session);
       ++stats_.clients_accepted;
       stats_.clients_now = sessions_.size();
       if (connection_log_.allow())
-        daemon_log()->info("client {} connected ({} now){}", session->peer(), sessions_.size(), not_logged(connection_log_));
+        daemon_log()->info("client {} connected ({} now){}", session->peer(), sessions_.size(), connection_log_.not_logged());
       session->start();
+    } else if (out_of_descriptors(ec)) {
+      accept_later(index, ec);
+      return;
     } else if (ec != asio::error::operation_aborted) {
-      daemon_log()->warn("accept failed: {}", ec.message());
+      if (accept_log_.allow()) daemon_log()->warn("accept failed: {}{}", ec.message(), accept_log_.not_logged());
     }
     accept(index);
+  });
+}
+
+void Server::accept_later(std::size_t index, const std::error_code& ec) {
+  std::shared_ptr<ClientSession> oldest_silent;
+  for (const auto& s : sessions_)
+    if (!s->spoke() && (!oldest_silent || s->serial() < oldest_silent->serial())) oldest_silent = s;
+  if (accept_log_.allow())
+    daemon_log()->warn("accept failed: {}; {}, accepting again in {} ms{}", ec.message(),
+                       oldest_silent ? "closing the oldest client that sent no request (" + oldest_silent->peer() + ")"
+                                     : std::string("no silent client to close"),
+                       kAcceptRetry.count(), accept_log_.not_logged());
+  if (oldest_silent) session_closed(oldest_silent, CloseReason::idle);
+  accept_retry_[index]->expires_after(kAcceptRetry);
+  accept_retry_[index]->async_wait([this, index](std::error_code wait_ec) {
+    if (!wait_ec && !stopped_) accept(index);
   });
 }
 
 void Server::refuse(asio::ip::tcp::socket& socket) {
   ++stats_.clients_refused;
   // One short line into an empty send buffer: written at once or not at all, never waited for.
-  const std::string line =
-      to_line(error_object("too many clients (at most " + std::to_string(options_.max_clients) + "); try again later"));
+  const auto idle_s = std::chrono::duration_cast<std::chrono::seconds>(options_.idle_timeout).count();
+  const std::string idle_note =
+      idle_s > 0 ? "; a client that sends no request within " + std::to_string(idle_s) + " s is closed" : "";
+  const std::string line = to_line(error_object("too many clients (at most " + std::to_string(options_.max_clients) +
+                                                idle_note + "); try again later"));
   std::error_code ec;
   socket.non_blocking(true, ec);
   socket.write_some(asio::buffer(line), ec);
@@ -102,24 +116,18 @@ void Server::refuse(asio::ip::tcp::socket& socket) {
   socket.close(ec);
   if (drop_log_.allow())
     daemon_log()->warn("client refused: {} clients already ({} refused so far){}", options_.max_clients,
-                       stats_.clients_refused, not_logged(drop_log_));
+                       stats_.clients_refused, drop_log_.not_logged());
 }
 
 void Server::publish(std::size_t device, const ReportBatch& batch) {
-  if (device >= devices_.size() || batch.empty()) return;
+  if (batch.empty() || !registry_.record(device, batch)) return;
   stats_.reports_in += batch.size();
-  for (auto it = batch.rbegin(); it != batch.rend(); ++it) {
-    if (it->estimate) {
-      latest_[device] = *it;
-      break;
-    }
-  }
   if (sessions_.empty()) return;
   // A session may drop itself while offered a line, so iterate over a copy. Lines are only queued
   // here; each session then writes everything it queued at once.
   fanout_.assign(sessions_.begin(), sessions_.end());
   for (const Report& report : batch) {
-    ReportLines lines(devices_[device].path, report);
+    ReportLines lines(registry_.device(device).path, report);
     for (const auto& s : fanout_) s->offer(device, report, lines);
   }
   for (const auto& s : fanout_) s->flush();
@@ -134,11 +142,9 @@ void Server::update_backlog() {
 }
 
 void Server::set_device(std::size_t device, DeviceInfo info) {
-  if (device >= devices_.size()) return;
-  devices_[device] = std::move(info);
-  if (!devices_[device].activated_unix_ns) latest_[device].reset();
+  if (!registry_.set_device(device, std::move(info))) return;
   const std::vector<std::shared_ptr<ClientSession>> sessions(sessions_.begin(), sessions_.end());
-  for (const auto& s : sessions) s->announce_device(devices_[device]);
+  for (const auto& s : sessions) s->announce_device(registry_.device(device));
 }
 
 void Server::session_closed(const std::shared_ptr<ClientSession>& session, CloseReason reason) {
@@ -151,19 +157,25 @@ void Server::session_closed(const std::shared_ptr<ClientSession>& session, Close
       ++stats_.clients_dropped_slow;
       if (drop_log_.allow())
         daemon_log()->warn("client {} dropped: not reading, {} lines queued ({} dropped so far){}", session->peer(),
-                           options_.client_queue_limit, stats_.clients_dropped_slow, not_logged(drop_log_));
+                           options_.client_queue_limit, stats_.clients_dropped_slow, drop_log_.not_logged());
       break;
     case CloseReason::bad_requests:
       ++stats_.clients_dropped_bad;
       if (drop_log_.allow())
         daemon_log()->warn("client {} dropped: {} bad requests in a row ({} dropped so far){}", session->peer(),
-                           options_.max_bad_requests, stats_.clients_dropped_bad, not_logged(drop_log_));
+                           options_.max_bad_requests, stats_.clients_dropped_bad, drop_log_.not_logged());
+      break;
+    case CloseReason::idle:
+      ++stats_.clients_dropped_idle;
+      if (drop_log_.allow())
+        daemon_log()->warn("client {} closed: no request since it connected ({} closed so far){}", session->peer(),
+                           stats_.clients_dropped_idle, drop_log_.not_logged());
       break;
     case CloseReason::peer:
       ++stats_.clients_disconnected;
       if (connection_log_.allow())
         daemon_log()->info("client {} disconnected ({} now){}", session->peer(), sessions_.size(),
-                           not_logged(connection_log_));
+                           connection_log_.not_logged());
       break;
   }
 }
@@ -171,8 +183,8 @@ void Server::session_closed(const std::shared_ptr<ClientSession>& session, Close
 void Server::bad_request(const ClientSession& session, const std::string& error) {
   ++stats_.requests_bad;
   if (request_log_.allow())
-    daemon_log()->warn("client {}: bad request: {} ({} so far){}", session.peer(), error, stats_.requests_bad,
-                       not_logged(request_log_));
+    daemon_log()->warn("client {}: bad request: {} ({} so far){}", session.peer(), printable(error), stats_.requests_bad,
+                       request_log_.not_logged());
 }
 
 void Server::stop() {
@@ -182,6 +194,7 @@ void Server::stop() {
     std::error_code ec;
     a->close(ec);
   }
+  for (auto& t : accept_retry_) t->cancel();
   for (const auto& s : sessions_) s->close();
   sessions_.clear();
   stats_.clients_now = 0;

@@ -5,14 +5,17 @@
 // whose queue is full (it stopped reading and its socket buffer filled) is dropped, counted and
 // logged; the others do not notice.
 
+#include "device_registry.hpp"
 #include "gpsd_protocol.hpp"
+#include "imud/drivers/log_budget.hpp"
 #include "listen_address.hpp"
-#include "log_budget.hpp"
+#include "protocol_session.hpp"
 #include "report.hpp"
 
 #include <asio.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -30,28 +33,13 @@ struct ServerOptions {
   /// a share of the loop, so an unbounded number is a way to starve everyone.
   std::size_t max_clients = 64;
   std::size_t max_request_bytes = kMaxRequestLength;
-  /// Bad requests in a row (malformed, unknown, too long) before a client is disconnected: a
-  /// client sending garbage is not speaking the protocol, and answering each line costs the loop.
-  int max_bad_requests = 16;
+  /// Bad requests in a row before a client is disconnected (see ProtocolLimits).
+  int max_bad_requests = kDefaultMaxBadRequests;
+  /// A client that has sent no request this long after connecting is closed (0: never), so that
+  /// sockets held open without a word cannot keep the max_clients slots from everyone else.
+  std::chrono::milliseconds idle_timeout{std::chrono::seconds(60)};
 };
 
-/// Why a client session ended.
-enum class CloseReason { peer, slow, bad_requests };
-
-struct ServerStats {
-  std::uint64_t clients_accepted = 0;
-  std::uint64_t clients_refused = 0;        // max_clients reached
-  std::uint64_t clients_dropped_slow = 0;   // queue full
-  std::uint64_t clients_dropped_bad = 0;    // max_bad_requests in a row
-  std::uint64_t clients_disconnected = 0;   // closed by the client or a socket error
-  std::uint64_t requests_bad = 0;           // answered with ERROR
-  std::uint64_t reports_in = 0;
-  std::size_t clients_now = 0;
-};
-
-/// imud's STATS reply (`?STATS;`, not in gpsd): the counters above, so that what the server
-/// refused, dropped and answered with ERROR can be read without the log.
-nlohmann::ordered_json stats_object(const ServerStats& stats);
 
 class ClientSession;
 
@@ -81,9 +69,7 @@ class Server {
   void update_backlog();
 
   // For sessions.
-  const std::vector<DeviceInfo>& devices() const { return devices_; }
-  /// Per device, its latest report with an estimate (for POLL).
-  const std::vector<std::optional<Report>>& latest_reports() const { return latest_; }
+  const DeviceRegistry& registry() const { return registry_; }
   const ServerOptions& options() const { return options_; }
   void session_closed(const std::shared_ptr<ClientSession>& session, CloseReason reason);
   /// A request answered with ERROR: counted, and logged within the budget.
@@ -92,19 +78,23 @@ class Server {
  private:
   void accept(std::size_t acceptor_index);
   void refuse(asio::ip::tcp::socket& socket);
+  /// Out of file descriptors: closes the oldest client that never sent a request, and accepts
+  /// again after a pause instead of at once (the pending connection would fail the same way).
+  void accept_later(std::size_t acceptor_index, const std::error_code& ec);
 
   asio::io_context& io_;
   ServerOptions options_;
   std::vector<std::unique_ptr<asio::ip::tcp::acceptor>> acceptors_;
+  std::vector<std::unique_ptr<asio::steady_timer>> accept_retry_;  // one per acceptor
   std::set<std::shared_ptr<ClientSession>> sessions_;
-  std::vector<DeviceInfo> devices_;
-  std::vector<std::optional<Report>> latest_;
+  DeviceRegistry registry_;
   std::vector<std::shared_ptr<ClientSession>> fanout_;  // reused by publish()
   ServerStats stats_;
   // Separate budgets, so that a client connecting in a loop cannot hide the drops.
   LogBudget connection_log_;  // connects, disconnects
   LogBudget drop_log_;        // refusals, drops for not reading or for bad requests
   LogBudget request_log_;     // bad requests
+  LogBudget accept_log_;      // accept failures (out of file descriptors)
   bool stopped_ = false;
   std::atomic<std::size_t> backlog_{0};
 };

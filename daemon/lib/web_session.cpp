@@ -4,7 +4,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -32,7 +31,7 @@ WebSession::WebSession(beast::tcp_stream stream, WebHub& hub, std::string peer)
     : ws_(std::move(stream)),
       hub_(hub),
       peer_(std::move(peer)),
-      decimator_(hub.devices().size()) {
+      protocol_(hub.registry(), hub.stats(), hub.limits()) {
   boost::system::error_code ec;
   beast::get_lowest_layer(ws_).socket().set_option(boost::asio::socket_base::send_buffer_size(kSendBufferBytes), ec);
 }
@@ -44,13 +43,17 @@ void WebSession::start(beast::http::request<beast::http::empty_body> upgrade) {
   ws_.read_message_max(kMaxIncomingMessage);
   ws_.async_accept(upgrade, [self = shared_from_this()](beast::error_code ec) {
     if (ec) {
-      web_log()->info("{}: WebSocket handshake failed: {}", self->peer_, ec.message());
+      if (self->hub_.request_log.allow())
+        web_log()->info("{}: WebSocket handshake failed: {}{}", self->peer_, ec.message(),
+                        self->hub_.request_log.not_logged());
       return;
     }
     self->open_ = true;
     self->hub_.add(self);
-    web_log()->info("browser {} connected ({} now)", self->peer_, self->hub_.sessions());
-    self->send(version_object());
+    if (self->hub_.connection_log.allow())
+      web_log()->info("browser {} connected ({} now){}", self->peer_, self->hub_.sessions(),
+                      self->hub_.connection_log.not_logged());
+    self->send_reply(version_object());
     self->read();
   });
 }
@@ -60,123 +63,116 @@ void WebSession::read() {
     if (self->closed_) return;
     if (ec) {
       if (ec != websocket::error::closed) web_log()->debug("{}: {}", self->peer_, ec.message());
-      self->close();
+      self->close(CloseReason::peer);
       return;
     }
-    self->splitter_.feed(beast::buffers_to_string(self->read_buffer_.data()));
+    self->protocol_.feed(beast::buffers_to_string(self->read_buffer_.data()));
     self->read_buffer_.consume(self->read_buffer_.size());
     // A message is a whole request even without the ';' or newline a TCP client would send.
-    self->splitter_.feed("\n");
-    while (auto request = self->splitter_.next()) self->handle_request(*request);
+    self->protocol_.feed("\n");
+    while (auto request = self->protocol_.next_request()) {
+      self->handle_request(*request);
+      if (self->closed_) return;
+    }
     self->read();
   });
 }
 
 void WebSession::handle_request(const std::string& text) {
-  const Request r = parse_request(text);
-  switch (r.kind) {
-    case Request::Kind::error:
-      send(error_object(r.error));
-      break;
-    case Request::Kind::version:
-      send(version_object());
-      break;
-    case Request::Kind::devices:
-      send(devices_object(hub_.devices()));
-      break;
-    case Request::Kind::watch:
-      policy_ = apply_watch(policy_, r.watch);
-      decimator_.restart();
-      send(devices_object(hub_.devices()));
-      send(watch_object(policy_));
-      break;
-    case Request::Kind::poll:
-      send(poll_object(hub_.devices(), hub_.latest_reports(), policy_));
-      break;
-    case Request::Kind::stats:
-      send(error_object("STATS is answered on the client port (TCP), not here"));
-      break;
+  const ProtocolSession::Outcome out = protocol_.handle(text);
+  if (out.error) hub_.bad_request(peer_, *out.error);
+  if (out.hang_up) {
+    close(CloseReason::bad_requests);
+    return;
   }
+  for (const auto& reply : out.replies)
+    if (!send_reply(reply)) return;
 }
 
-bool WebSession::wants_device(const std::string& path) const { return !policy_.device || *policy_.device == path; }
-
-void WebSession::offer(std::size_t device, const std::string& path, const Report& report) {
-  if (closed_ || !policy_.streaming() || !wants_device(path)) return;
-  if (!report.estimate && !policy_.imu) return;
-  if (!decimator_.due(device, report.sample.timestamp_ns, policy_.rate_hz)) return;
-  const auto t_in = policy_.timing ? std::optional(report.t_in_ns) : std::nullopt;
-  if (policy_.imu) {
+void WebSession::offer(std::size_t device, const Report& report) {
+  if (closed_ || !protocol_.wants(device, report)) return;
+  const WatchPolicy& policy = protocol_.policy();
+  const std::string& path = hub_.registry().device(device).path;
+  const auto t_in = policy.timing ? std::optional(report.t_in_ns) : std::nullopt;
+  if (policy.imu) {
     imu_line(line_, path, report.sample, report.unix_ns, t_in);
     pending_ += line_;
   }
   if (report.estimate) {
-    att_line(line_, path, *report.estimate, policy_.frame, report.unix_ns, t_in);
+    att_line(line_, path, *report.estimate, policy.frame, report.unix_ns, t_in);
     pending_ += line_;
   }
 }
 
 void WebSession::flush() {
   if (pending_.empty()) return;
-  enqueue(std::move(pending_), true);
+  send_report(std::move(pending_));
   pending_.clear();
 }
 
 void WebSession::announce_device(const DeviceInfo& device) {
-  if (policy_.streaming() && wants_device(device.path)) send(device_object(device));
+  if (protocol_.wants_announcement(device)) send_reply(device_object(device));
 }
 
 void WebSession::send_stats(const json& device_rates) {
-  if (!policy_.streaming()) return;
-  send(json{{"class", "IMUD_STATS"}, {"devices", device_rates}, {"dropped", dropped_}});
+  if (!protocol_.policy().streaming()) return;
+  send_report(to_line(json{{"class", "IMUD_STATS"}, {"devices", device_rates}, {"dropped", dropped_}}));
 }
 
-void WebSession::send(const json& object) { enqueue(to_line(object), false); }
-
-void WebSession::enqueue(std::string message, bool report) {
-  if (closed_ || !open_) return;
-  if (queue_.size() >= hub_.queue_limit()) {
-    // Drop the oldest report waiting (not the one being written) rather than disconnect: the page
-    // wants the latest state, and a message it would see late is worth less than the new one.
-    const auto begin = queue_.begin() + (writing_ ? 1 : 0);
-    const auto oldest = std::find_if(begin, queue_.end(), [](const Outgoing& o) { return o.report; });
-    const bool made_room = oldest != queue_.end();
-    if (made_room) queue_.erase(oldest);
-    if (dropped_++ % 1000 == 0)
-      web_log()->warn("browser {} is not keeping up: {} messages dropped so far", peer_, dropped_);
-    // Only replies waiting: this report is the one dropped. A reply always goes in (they are few).
-    if (!made_room && report) return;
+bool WebSession::send_reply(const json& object) {
+  if (closed_ || !open_) return false;
+  if (replies_.size() >= hub_.queue_limit()) {
+    close(CloseReason::slow);
+    return false;
   }
-  queue_.push_back(Outgoing{std::move(message), report});
-  if (!writing_) write_front();
+  replies_.push_back(to_line(object));
+  if (!writing_) write_next();
+  return true;
 }
 
-void WebSession::write_front() {
+void WebSession::send_report(std::string message) {
+  if (closed_ || !open_) return;
+  if (reports_.size() >= hub_.queue_limit()) {
+    // Drop the oldest report waiting rather than disconnect: the page wants the latest state, and
+    // a message it would see late is worth less than the new one.
+    reports_.pop_front();
+    ++dropped_;
+    if (hub_.drop_log.allow())
+      web_log()->warn("browser {} is not keeping up: {} messages dropped so far{}", peer_, dropped_,
+                      hub_.drop_log.not_logged());
+  }
+  reports_.push_back(std::move(message));
+  if (!writing_) write_next();
+}
+
+void WebSession::write_next() {
+  auto& from = replies_.empty() ? reports_ : replies_;
+  if (from.empty()) {
+    writing_ = false;
+    return;
+  }
   writing_ = true;
+  writing_message_ = std::move(from.front());
+  from.pop_front();
   ws_.text(true);
-  ws_.async_write(boost::asio::buffer(queue_.front().text), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+  ws_.async_write(boost::asio::buffer(writing_message_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
     if (self->closed_) return;
     if (ec) {
-      self->close();
+      self->close(CloseReason::peer);
       return;
     }
-    self->queue_.pop_front();
-    if (self->queue_.empty())
-      self->writing_ = false;
-    else
-      self->write_front();
+    self->write_next();
   });
 }
 
-void WebSession::close() {
+void WebSession::close(CloseReason reason) {
   if (closed_) return;
   closed_ = true;
-  if (open_) web_log()->info("browser {} disconnected", peer_);
   beast::error_code ec;
   beast::get_lowest_layer(ws_).socket().shutdown(boost::asio::ip::tcp::socket::shutdown_both, ec);
   beast::get_lowest_layer(ws_).socket().close(ec);
-  // The queue stays until the session is destroyed: a pending write may still refer to it.
-  hub_.remove(shared_from_this());
+  // writing_message_ stays until the session is destroyed: a pending write may still refer to it.
+  if (open_) hub_.remove(shared_from_this(), peer_, reason);
 }
 
 }  // namespace imud::daemon

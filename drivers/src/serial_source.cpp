@@ -110,12 +110,10 @@ bool SerialSource::pop_sample(fusion::ImuSample& sample) {
   if (!decoder_->next_sample(sample)) return false;
   const auto& c = decoder_->counters();
   const auto errors = c.decode_errors + decoder_->framer_counters().bad_checksums;
-  const auto now = std::chrono::steady_clock::now();
-  if (errors > last_reported_errors_ && now - last_error_log_ >= std::chrono::seconds(10)) {  // rate-limited
+  if (errors > last_reported_errors_ && error_log_.allow()) {
     serial_log()->warn("{}: {} bad frames so far ({} bad checksums), dropped", uri_, errors,
                        decoder_->framer_counters().bad_checksums);
     last_reported_errors_ = errors;
-    last_error_log_ = now;
   }
   return true;
 }

@@ -8,6 +8,8 @@ imud_add_test_suite(imud_e2e_tests
   imuctl_e2e_test.cpp
   serial_e2e_test.cpp
   hostile_clients_e2e_test.cpp
+  network_limits_e2e_test.cpp
+  web_client.cpp
   device_faults_e2e_test.cpp
   file_faults_e2e_test.cpp
 )

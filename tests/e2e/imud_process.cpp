@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -80,7 +81,12 @@ Running::~Running() {
   }
 }
 
-std::string imud_binary() { return (fs::path(IMUD_BINARY_DIR) / "daemon" / "imud").string(); }
+std::string imud_binary() {
+  // IMUD_E2E_IMUD runs the suite against another build of imud (an older one, to see a test fail
+  // before its fix).
+  if (const char* other = std::getenv("IMUD_E2E_IMUD"); other && *other) return other;
+  return (fs::path(IMUD_BINARY_DIR) / "daemon" / "imud").string();
+}
 std::string imuctl_binary() { return (fs::path(IMUD_BINARY_DIR) / "daemon" / "imuctl").string(); }
 
 ImudProcess::ImudProcess(std::vector<std::string> args, std::string log_path)

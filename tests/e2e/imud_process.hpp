@@ -73,6 +73,7 @@ struct Running {
   ~Running();
 };
 
+/// The imud under test: this build's, or $IMUD_E2E_IMUD when set.
 std::string imud_binary();
 std::string imuctl_binary();
 

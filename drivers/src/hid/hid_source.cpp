@@ -131,12 +131,10 @@ void HidSource::count(DecodeError e) {
     }
     c = counters_;
   }
-  const auto now = std::chrono::steady_clock::now();
-  if (c.errors() > last_reported_errors_ && now - last_error_log_ >= std::chrono::seconds(10)) {  // rate-limited
+  if (c.errors() > last_reported_errors_ && error_log_.allow()) {
     hid_log()->warn("{}: {} bad reports so far, dropped ({} truncated, {} oversized, {} bad CRC, {} other); last: {}",
                     uri_, c.errors(), c.truncated, c.oversized, c.bad_checksum, c.other_errors, to_string(e));
     last_reported_errors_ = c.errors();
-    last_error_log_ = now;
   }
 }
 

@@ -10,6 +10,7 @@
 // bytes after every (re)open and driver() names the protocol once found ("serial" before).
 
 #include "imud/drivers/device_uri.hpp"
+#include "imud/drivers/log_budget.hpp"
 #include "imud/drivers/protocol.hpp"
 #include "imud/drivers/protocol_detector.hpp"
 #include "imud/drivers/serial_port.hpp"
@@ -74,7 +75,7 @@ class SerialSource final : public Source {
   std::chrono::steady_clock::time_point next_attempt_{};
   std::string last_error_;
   std::uint64_t last_reported_errors_ = 0;
-  std::chrono::steady_clock::time_point last_error_log_{};
+  LogBudget error_log_{1, std::chrono::seconds(10)};  // each line has the totals so far
 };
 
 std::unique_ptr<Source> make_serial_source(const DeviceUri& uri);

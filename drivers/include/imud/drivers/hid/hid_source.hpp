@@ -10,6 +10,7 @@
 // Bad reports are dropped and counted; a rate-limited line (at most every 10 s) gives the counts.
 
 #include "imud/drivers/device_uri.hpp"
+#include "imud/drivers/log_budget.hpp"
 #include "imud/drivers/hid/hid_device.hpp"
 #include "imud/drivers/hid/hid_target.hpp"
 #include "imud/drivers/hid/report_decoder.hpp"
@@ -84,7 +85,7 @@ class HidSource final : public Source {
   mutable std::mutex counters_mutex_;
   HidSourceCounters counters_;
   std::uint64_t last_reported_errors_ = 0;
-  std::chrono::steady_clock::time_point last_error_log_{};
+  LogBudget error_log_{1, std::chrono::seconds(10)};  // each line has the totals so far
   std::array<std::uint8_t, 16384> buffer_{};  // hidraw's largest report
 };
 

@@ -1,12 +1,15 @@
 #pragma once
-// A budget of log lines for events a peer can cause at will (connections, bad requests): at most
-// `lines_per_window` lines per window, and the first line after a quiet spell says how many were
-// left out. A client connecting in a loop cannot fill the log or slow the loop down with it.
+// The one way imud rate-limits a log line: a budget of `lines_per_window` lines per window for an
+// event that can repeat at will (a peer connecting in a loop, a bad request, a bad frame, a dropped
+// sample or message); the rest are counted, and the next line logged says how many were left out
+// (not_logged()). A flood of events then costs a counter increment each, never a line each.
+// Not thread-safe: one budget per thread, or a lock around it.
 
 #include <chrono>
 #include <cstdint>
+#include <string>
 
-namespace imud::daemon {
+namespace imud {
 
 class LogBudget {
  public:
@@ -36,6 +39,13 @@ class LogBudget {
     return n;
   }
 
+  /// " (N similar lines not logged)" when events were held back since the last line, else "";
+  /// resets the count. For the end of the line allow() let through.
+  std::string not_logged() {
+    const auto n = take_suppressed();
+    return n == 0 ? std::string() : " (" + std::to_string(n) + " similar lines not logged)";
+  }
+
  private:
   int lines_per_window_;
   Clock::duration window_;
@@ -44,4 +54,4 @@ class LogBudget {
   std::uint64_t suppressed_ = 0;
 };
 
-}  // namespace imud::daemon
+}  // namespace imud
