@@ -15,6 +15,7 @@
 // StreamDiagnosis) and kept in no_samples() until samples come.
 
 #include "imud/drivers/device_uri.hpp"
+#include "imud/drivers/log_budget.hpp"
 #include "imud/drivers/protocol.hpp"
 #include "imud/drivers/protocol_detector.hpp"
 #include "imud/drivers/serial_port.hpp"
@@ -86,7 +87,7 @@ class SerialSource final : public Source {
   std::chrono::steady_clock::time_point next_attempt_{};
   std::string last_error_;
   std::uint64_t last_reported_errors_ = 0;
-  std::chrono::steady_clock::time_point last_error_log_{};
+  LogBudget error_log_{1, std::chrono::seconds(10)};  // each line has the totals so far
   NoSampleWatch watch_;
   std::optional<StreamDiagnosis> diagnosis_;
   // protocol=auto after a decision: when the decoder last made a valid frame.
