@@ -41,6 +41,8 @@ add_library(imud_drivers
   src/hid/hidapi_device.cpp
   src/hid/hid_recording.cpp
   src/hid/hid_source.cpp
+  src/hid/hid_replay.cpp
+  src/hid/sensor_group.cpp
 )
 add_library(imud::drivers ALIAS imud_drivers)
 target_include_directories(imud_drivers PUBLIC include)

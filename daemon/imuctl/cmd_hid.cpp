@@ -8,6 +8,7 @@
 #include "imud/drivers/hid/hidapi_device.hpp"
 #include "imud/drivers/hid/report_decoder.hpp"
 #include "imud/drivers/hid/report_descriptor.hpp"
+#include "imud/drivers/hid/sensor_group.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -40,13 +41,16 @@ int run_list() {
     return 0;
   }
   for (const auto& d : devices) {
-    const auto match = hid::match_hid_driver(d);
+    // A hub's lone sensors are read together with their siblings (sensor_group.hpp).
+    const auto group = hid::find_sensor_group(d, devices);
+    const auto match = hid::match_hid_driver(group.members.size() > 1 ? group.merged : d);
     std::string name = d.manufacturer.empty() ? d.product : d.manufacturer + " " + d.product;
     std::printf("%04x:%04x  %-14s %-9s %s\n", d.vendor_id, d.product_id, d.path.c_str(),
                 std::string(hid::to_string(d.bus)).c_str(), name.c_str());
+    if (!group.note.empty()) std::printf("    %s\n", group.note.c_str());
     if (match.driver)
       std::printf("    decoder %s: %s  (device: %s)\n", std::string(match.driver->name).c_str(), match.reason.c_str(),
-                  hid::stable_uri(d).c_str());
+                  hid::stable_uri(group.members.front()).c_str());
     else
       std::printf("    no decoder: %s\n", match.reason.c_str());
   }

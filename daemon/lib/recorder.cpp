@@ -1,11 +1,13 @@
 #include "recorder.hpp"
 
+#include "imud/drivers/hid/hid_recording.hpp"
 #include "imud/drivers/raw_capture.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <cerrno>
 #include <cstring>
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
@@ -58,11 +60,24 @@ void DeviceRecorder::write_raw(std::int64_t receive_ns, std::span<const std::uin
   std::lock_guard lock(mutex_);
   if (!samples_) return;
   if (!raw_) {
-    const std::string path = (fs::path(directory_) / "raw.bin").string();
+    // A HID source hands over its recording already as text (drivers/hid/hid_recording.hpp), its
+    // header first: that is stored as it is.
+    const std::string_view hid_header = drivers::hid::kHidRecordingHeader;
+    raw_is_hid_text_ = bytes.size() >= hid_header.size() &&
+                       std::equal(hid_header.begin(), hid_header.end(), bytes.begin());
+    raw_name_ = raw_is_hid_text_ ? "raw.hidrec" : "raw.bin";
+    const std::string path = (fs::path(directory_) / raw_name_).string();
     raw_.reset(std::fopen(path.c_str(), "wb"));
-    if (!raw_) return fail("cannot create raw.bin");
-    const std::string header = drivers::raw_capture_header(uri_);
-    if (std::fwrite(header.data(), 1, header.size(), raw_.get()) != header.size()) return fail("writing raw.bin failed");
+    if (!raw_) return fail("cannot create " + raw_name_);
+    if (!raw_is_hid_text_) {
+      const std::string header = drivers::raw_capture_header(uri_);
+      if (std::fwrite(header.data(), 1, header.size(), raw_.get()) != header.size())
+        return fail("writing raw.bin failed");
+    }
+  }
+  if (raw_is_hid_text_) {
+    if (std::fwrite(bytes.data(), 1, bytes.size(), raw_.get()) != bytes.size()) fail("writing raw.hidrec failed");
+    return;
   }
   raw_record_.clear();
   drivers::append_raw_record(raw_record_, receive_ns, bytes);
@@ -76,7 +91,7 @@ void DeviceRecorder::flush() {
   // The streams buffer, so a full disk shows here (or in a raw write), not in write().
   if (!samples_->flush()) return fail("writing imu.csv failed");
   if (!estimates_->flush()) return fail("writing estimate.tum failed");
-  if (raw_ && std::fflush(raw_.get()) != 0) fail("writing raw.bin failed");
+  if (raw_ && std::fflush(raw_.get()) != 0) fail("writing " + raw_name_ + " failed");
 }
 
 void DeviceRecorder::fail(const std::string& what) {

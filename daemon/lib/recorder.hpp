@@ -5,6 +5,9 @@
 //   raw.bin        for byte-stream devices (serial): the raw bytes with receive timestamps, a raw
 //                  capture (imud/drivers/raw_capture.hpp) that `replay:` decodes again; created
 //                  on the first write_raw()
+//   raw.hidrec     for HID devices instead: what the device delivered as a HID recording
+//                  (imud/drivers/hid/hid_recording.hpp), which `replay:` plays back through the same
+//                  decoders; the source hands it over as text, header first
 // Writes come from the device's reader thread; flush() comes from the event loop's timer at least
 // once a second, so a crash loses at most a second, and a line cut short is dropped on replay.
 // A write that fails (disk full, file system gone read-only, I/O error) ends the recording of that
@@ -57,6 +60,8 @@ class DeviceRecorder {
   std::unique_ptr<formats::TumWriter> estimates_;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> raw_{nullptr, &std::fclose};
   std::vector<std::uint8_t> raw_record_;  // one record, reused
+  bool raw_is_hid_text_ = false;          // raw.hidrec: the chunks are written as they come
+  std::string raw_name_ = "raw.bin";
 
   /// Stops recording after a failed write (mutex_ held); `what` and errno say why.
   void fail(const std::string& what);

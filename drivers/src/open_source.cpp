@@ -1,5 +1,6 @@
 #include "imud/drivers/open_source.hpp"
 
+#include "imud/drivers/hid/hid_replay.hpp"
 #include "imud/drivers/hid/hid_source.hpp"
 #include "imud/drivers/raw_capture.hpp"
 #include "imud/drivers/replay_source.hpp"
@@ -16,6 +17,8 @@ std::unique_ptr<Source> open_source(const DeviceUri& uri) {
   if (uri.scheme == "replay") {
     if (is_raw_capture(uri.path))
       return std::make_unique<RawCaptureSource>(uri.text, uri.path, parse_replay_options(uri));
+    if (hid::is_hid_recording(uri.path))
+      return std::make_unique<hid::HidReplaySource>(uri.text, uri.path, parse_replay_options(uri));
     return std::make_unique<ReplaySource>(uri.text, uri.path, parse_replay_options(uri));
   }
   if (uri.scheme == "sim") return make_sim_source(uri);

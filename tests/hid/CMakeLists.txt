@@ -3,6 +3,8 @@ imud_add_test_suite(imud_hid_tests
   hid_sensor_test.cpp
   sony_test.cpp
   sony_real_calibration_test.cpp
+  sensor_group_test.cpp
+  hid_replay_test.cpp
   hid_target_test.cpp
   hid_source_test.cpp
   recordings_test.cpp

@@ -1,5 +1,6 @@
-// The recorded HID streams in tests/data/hid replayed through HidSource, the device loop live
-// devices run, against golden outputs computed independently by tests/data/hid/make_recordings.py.
+// The recorded HID streams in tests/data/hid and tests/data/real/hid replayed through HidSource, the
+// device loop live devices run, against golden outputs computed independently by the make_recordings.py
+// beside them.
 
 #include "imud/drivers/hid/hid_recording.hpp"
 #include "imud/drivers/hid/hid_source.hpp"
@@ -48,6 +49,7 @@ std::vector<GoldenRow> read_golden(const std::string& path) {
 
 struct Expected {
   const char* name;
+  const char* folder;  // under tests/data
   const char* driver;
   std::uint64_t opens;
   HidSourceCounters counters;  // reports and samples are checked against the golden file instead
@@ -59,7 +61,9 @@ TEST_P(Recording, ReplaysToItsGoldenOutput) {
   const Expected& e = GetParam();
   // Appended, not chained with +: g++ 12 warns falsely about the temporary strings (-Warray-bounds).
   std::string base = IMUD_SOURCE_DIR;
-  base += "/tests/data/hid/";
+  base += "/tests/data/";
+  base += e.folder;
+  base += "/";
   base += e.name;
   HidPlayback playback(read_hid_recording(base + ".hidrec"));
   HidSourceOptions options;
@@ -116,10 +120,18 @@ std::string test_name(const ::testing::TestParamInfo<Expected>& p) { return p.pa
 
 // The bad reports each stream holds, as make_recordings.py writes them.
 INSTANTIATE_TEST_SUITE_P(HidStreams, Recording,
-                         ::testing::Values(Expected{"ds4_usb", "dualshock4", 2, bad(1, 1, 0, 1)},
-                                           Expected{"ds4_bluetooth", "dualshock4", 2, bad(1, 1, 1, 1)},
-                                           Expected{"dualsense_usb", "dualsense", 1, bad(1, 0, 0, 0)},
-                                           Expected{"sensor_hub", "hid-sensor", 1, bad(1, 0, 0, 1)}),
+                         ::testing::Values(Expected{"ds4_usb", "hid", "dualshock4", 2, bad(1, 1, 0, 1)},
+                                           Expected{"ds4_bluetooth", "hid", "dualshock4", 2, bad(1, 1, 1, 1)},
+                                           Expected{"dualsense_usb", "hid", "dualsense", 1, bad(1, 0, 0, 0)},
+                                           Expected{"sensor_hub", "hid", "hid-sensor", 1, bad(1, 0, 0, 1)},
+                                           // Real descriptors and calibration reports, synthesised input
+                                           // reports (tests/data/real/hid/make_recordings.py).
+                                           Expected{"ds4_usb_real_calibration", "real/hid", "dualshock4", 1, bad(0, 0, 0, 0)},
+                                           Expected{"ds4_bluetooth_real_calibration", "real/hid", "dualshock4", 1,
+                                                    bad(0, 0, 0, 0)},
+                                           Expected{"dualsense_usb_real_calibration", "real/hid", "dualsense", 1,
+                                                    bad(0, 0, 0, 0)},
+                                           Expected{"amd_sfh_accel_gyro", "real/hid", "hid-sensor", 1, bad(0, 0, 0, 0)}),
                          test_name);
 
 }  // namespace

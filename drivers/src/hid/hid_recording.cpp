@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -11,7 +12,7 @@ namespace imud::drivers::hid {
 
 struct HidPlayback::State {
   HidRecording recording;
-  bool paced = false;
+  std::optional<double> speed;
   mutable std::mutex mutex;
   std::size_t next_segment = 0;
   bool absent_once = false;  // the attempt after a `gone` finds nothing
@@ -51,8 +52,9 @@ class PlaybackDevice final : public HidDevice {
       throw TransportError(info().path + ": device disconnected (recorded)");
     }
     const auto& r = reports[next_];
-    if (state_->paced) {
-      const auto due = next_due_ + std::chrono::microseconds(r.delay_us);
+    if (state_->speed) {
+      const auto due = next_due_ + std::chrono::microseconds(
+                                       static_cast<std::int64_t>(static_cast<double>(r.delay_us) / *state_->speed));
       if (due > std::chrono::steady_clock::now() + timeout) {
         std::this_thread::sleep_for(timeout);
         return 0;
@@ -61,11 +63,14 @@ class PlaybackDevice final : public HidDevice {
       next_due_ = due;
     }
     ++next_;
+    last_receive_ns_ = r.receive_ns;
     // hidraw hands over at most the buffer's length; longer reports are cut as the kernel cuts them.
     const std::size_t n = std::min(buffer.size(), r.bytes.size());
     std::copy_n(r.bytes.begin(), n, buffer.begin());
     return n;
   }
+
+  std::optional<std::int64_t> receive_ns_of_last_report() const override { return last_receive_ns_; }
 
   std::size_t get_feature_report(std::span<std::uint8_t> buffer) override {
     const auto& features = state_->recording.feature_reports;
@@ -87,7 +92,39 @@ class PlaybackDevice final : public HidDevice {
   std::size_t segment_;
   std::size_t next_ = 0;
   std::chrono::steady_clock::time_point next_due_;
+  std::optional<std::int64_t> last_receive_ns_;
 };
+
+// Forwards everything; the feature reports read go into the recording too.
+class RecordingDevice final : public HidDevice {
+ public:
+  RecordingDevice(std::unique_ptr<HidDevice> device, HidRecordingWriter& writer)
+      : device_(std::move(device)), writer_(writer) {}
+  const HidDeviceInfo& info() const override { return device_->info(); }
+  std::size_t read_input_report(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override {
+    return device_->read_input_report(buffer, timeout);
+  }
+  std::optional<std::int64_t> receive_ns_of_last_report() const override {
+    return device_->receive_ns_of_last_report();
+  }
+  std::size_t get_feature_report(std::span<std::uint8_t> buffer) override {
+    const std::size_t n = device_->get_feature_report(buffer);
+    writer_.feature(buffer.first(std::min(n, buffer.size())));
+    return n;
+  }
+  void send_feature_report(std::span<const std::uint8_t> report) override { device_->send_feature_report(report); }
+
+ private:
+  std::unique_ptr<HidDevice> device_;
+  HidRecordingWriter& writer_;
+};
+
+// A `device` line value: one token (the product, last, may hold spaces).
+std::string token(std::string s) {
+  for (auto& c : s)
+    if (std::isspace(static_cast<unsigned char>(c)) || c == '=') c = '_';
+  return s;
+}
 
 std::string trim(std::string s) {
   const auto b = s.find_first_not_of(" \t\r");
@@ -123,6 +160,7 @@ HidRecording parse_hid_recording(const std::string& text, const std::string& nam
   std::istringstream in(text);
   std::string line;
   int number = 0;
+  bool seen_reports = false;
   auto fail = [&](const std::string& why) {
     throw std::runtime_error(name + ":" + std::to_string(number) + ": " + why);
   };
@@ -130,7 +168,8 @@ HidRecording parse_hid_recording(const std::string& text, const std::string& nam
     ++number;
     line = trim(line);
     if (number == 1) {
-      if (line != "# imud hid recording v1") fail("not an imud HID recording (first line must be '# imud hid recording v1')");
+      if (line != kHidRecordingHeader)
+        fail("not an imud HID recording (first line must be '" + std::string(kHidRecordingHeader) + "')");
       continue;
     }
     if (line.empty() || line[0] == '#') continue;
@@ -138,6 +177,10 @@ HidRecording parse_hid_recording(const std::string& text, const std::string& nam
     const std::string keyword = line.substr(0, space);
     const std::string rest = space == std::string::npos ? "" : trim(line.substr(space + 1));
     try {
+      // A recording that goes on after its source was created again (imud reopening a device)
+      // repeats the header, device and descriptor: the first ones stand.
+      if (seen_reports && (keyword == "device" || keyword == "descriptor")) continue;
+      if (keyword == "input" || keyword == "gone") seen_reports = true;
       if (keyword == "device") {
         std::istringstream fields(rest);
         std::string kv;
@@ -153,7 +196,9 @@ HidRecording parse_hid_recording(const std::string& text, const std::string& nam
             if (value == "usb") rec.device.bus = HidBus::usb;
             else if (value == "bluetooth") rec.device.bus = HidBus::bluetooth;
             else if (value == "i2c") rec.device.bus = HidBus::i2c;
-            else fail("device: bus=" + value + " (usb, bluetooth or i2c)");
+            else if (value == "spi") rec.device.bus = HidBus::spi;
+            else if (value == "unknown") rec.device.bus = HidBus::unknown;
+            else fail("device: bus=" + value + " (usb, bluetooth, i2c, spi or unknown)");
           } else if (key == "product") {
             std::string product = value, word;
             while (fields >> word) product += " " + word;  // the product name runs to the end of the line
@@ -176,7 +221,16 @@ HidRecording parse_hid_recording(const std::string& text, const std::string& nam
         std::size_t used = 0;
         r.delay_us = std::stoll(rest.substr(0, gap), &used);
         if (used != rest.substr(0, gap).size() || r.delay_us < 0) fail("input: delay must be a whole number of µs");
-        r.bytes = parse_hex_bytes(gap == std::string::npos ? "" : rest.substr(gap + 1));
+        std::string bytes = gap == std::string::npos ? "" : trim(rest.substr(gap + 1));
+        if (bytes.starts_with("at=")) {
+          const auto end = bytes.find(' ');
+          const std::string at = bytes.substr(3, end == std::string::npos ? std::string::npos : end - 3);
+          std::size_t at_used = 0;
+          r.receive_ns = std::stoll(at, &at_used);
+          if (at_used != at.size()) fail("input: at= must be a whole number of ns");
+          bytes = end == std::string::npos ? "" : bytes.substr(end + 1);
+        }
+        r.bytes = parse_hex_bytes(bytes);
         if (r.bytes.empty()) fail("input: no bytes");
         rec.segments.back().push_back(std::move(r));
       } else if (keyword == "gone") {
@@ -202,9 +256,9 @@ HidRecording read_hid_recording(const std::string& path) {
   return parse_hid_recording(text.str(), path);
 }
 
-HidPlayback::HidPlayback(HidRecording recording, bool paced) : state_(std::make_shared<State>()) {
+HidPlayback::HidPlayback(HidRecording recording, std::optional<double> speed) : state_(std::make_shared<State>()) {
   state_->recording = std::move(recording);
-  state_->paced = paced;
+  state_->speed = speed;
 }
 
 std::function<std::unique_ptr<HidDevice>(const HidTarget&)> HidPlayback::opener() {
@@ -237,6 +291,64 @@ std::vector<std::vector<std::uint8_t>> HidPlayback::sent_feature_reports() const
 int HidPlayback::open_attempts() const {
   const std::lock_guard lock(state_->mutex);
   return state_->open_attempts;
+}
+
+
+std::string hex_bytes(std::span<const std::uint8_t> bytes) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string s;
+  s.reserve(bytes.size() * 3);
+  for (const auto b : bytes) {
+    if (!s.empty()) s += ' ';
+    s += kDigits[b >> 4];
+    s += kDigits[b & 0xF];
+  }
+  return s;
+}
+
+bool is_hid_recording(const std::string& path) {
+  std::ifstream in(path);
+  std::string first;
+  return in && std::getline(in, first) && trim(first) == kHidRecordingHeader;
+}
+
+HidRecordingWriter::HidRecordingWriter(Sink sink, std::string uri) : sink_(std::move(sink)), uri_(std::move(uri)) {}
+
+void HidRecordingWriter::emit(std::int64_t receive_ns, const std::string& text) {
+  sink_(receive_ns, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+}
+
+void HidRecordingWriter::opened(const HidDeviceInfo& d) {
+  if (started_) return;
+  started_ = true;
+  char ids[32];
+  std::snprintf(ids, sizeof ids, "vid=%04x pid=%04x", d.vendor_id, d.product_id);
+  std::string text = std::string(kHidRecordingHeader) + "\n# recorded by imud from " + uri_ + "\ndevice " + ids +
+                     " bus=" + std::string(to_string(d.bus)) + " path=" + token(d.path);
+  if (!d.serial_number.empty()) text += " serial=" + token(d.serial_number);
+  if (!d.product.empty()) text += " product=" + d.product;
+  text += "\n";
+  if (!d.report_descriptor.empty()) text += "descriptor " + hex_bytes(d.report_descriptor) + "\n";
+  emit(0, text);
+}
+
+void HidRecordingWriter::feature(std::span<const std::uint8_t> report) {
+  if (report.empty()) return;
+  emit(0, "feature " + hex_bytes(report) + "\n");
+}
+
+void HidRecordingWriter::input(std::int64_t receive_ns, std::span<const std::uint8_t> report) {
+  if (report.empty()) return;
+  // The delay, in whole µs, is what paced playback waits; at= gives the decoder its receive time back.
+  const std::int64_t delay_us = last_receive_ns_ ? std::max<std::int64_t>(0, (receive_ns - *last_receive_ns_) / 1000) : 0;
+  last_receive_ns_ = receive_ns;
+  emit(receive_ns, "input " + std::to_string(delay_us) + " at=" + std::to_string(receive_ns) + " " + hex_bytes(report) + "\n");
+}
+
+void HidRecordingWriter::gone() { emit(0, "gone\n"); }
+
+std::unique_ptr<HidDevice> recording_device(std::unique_ptr<HidDevice> device, HidRecordingWriter& writer) {
+  return std::make_unique<RecordingDevice>(std::move(device), writer);
 }
 
 }  // namespace imud::drivers::hid

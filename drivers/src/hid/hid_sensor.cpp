@@ -243,6 +243,16 @@ LayoutSearch find_sensor_layout(const ReportDescriptor& descriptor) {
   return out;
 }
 
+SensorQuantities sensor_quantities(const ReportDescriptor& descriptor) {
+  std::vector<std::string> notes;
+  std::string problem;
+  SensorQuantities q;
+  q.gyro = find_vector(descriptor, Quantity::angular_velocity, kAngularVelocityX, notes, problem).has_value();
+  q.accel = find_vector(descriptor, Quantity::acceleration, kAccelerationX, notes, problem).has_value();
+  q.mag = find_vector(descriptor, Quantity::magnetic_flux, kMagneticFluxX, notes, problem).has_value();
+  return q;
+}
+
 Decoded<SensorReading> decode_report(const SensorLayout& layout, std::span<const std::uint8_t> report) {
   if (report.empty()) return DecodeError::truncated;
   SensorReading r;

@@ -76,6 +76,10 @@ void HidSource::try_open(std::chrono::steady_clock::time_point now) {
     open_failed(e.what(), now);
     return;
   }
+  if (recording_) {
+    recording_->opened(device_->info());
+    device_ = recording_device(std::move(device_), *recording_);
+  }
   const HidDeviceInfo& info = device_->info();
   const HidDriver* driver = nullptr;
   if (options_.decoder) {
@@ -108,8 +112,13 @@ void HidSource::try_open(std::chrono::steady_clock::time_point now) {
   connected_ = true;
 }
 
+void HidSource::set_raw_sink(RawSink sink) {
+  recording_ = sink ? std::make_unique<HidRecordingWriter>(std::move(sink), uri_) : nullptr;
+}
+
 void HidSource::lost(const std::string& why) {
   hid_log()->warn("{}: device gone ({}); reopening with backoff", uri_, why);
+  if (recording_) recording_->gone();
   device_.reset();
   decoder_.reset();
   connected_ = false;
@@ -161,7 +170,8 @@ ReadStatus HidSource::read(fusion::ImuSample& sample, std::chrono::milliseconds 
       continue;
     }
     if (n == 0) continue;
-    const std::int64_t host_ns = steady_now_ns();
+    const std::int64_t host_ns = device_->receive_ns_of_last_report().value_or(steady_now_ns());
+    if (recording_) recording_->input(host_ns, std::span<const std::uint8_t>(buffer_).first(n));
     {
       const std::lock_guard lock(counters_mutex_);
       ++counters_.reports;

@@ -1,11 +1,16 @@
 #include "imud/drivers/hid/hidapi_device.hpp"
 
+#include "imud/drivers/hid/sensor_group.hpp"
+
 #include <hidapi/hidapi.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <climits>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <mutex>
@@ -110,6 +115,50 @@ std::vector<std::uint8_t> read_sysfs_report_descriptor(const std::string& hidraw
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+std::vector<HidDeviceInfo> enumerate_sysfs_hidraw(const std::string& sysfs_root) {
+  namespace fs = std::filesystem;
+  std::vector<HidDeviceInfo> out;
+  std::error_code ec;
+  const fs::path class_dir = fs::path(sysfs_root) / "class" / "hidraw";
+  std::vector<fs::path> nodes;
+  for (const auto& entry : fs::directory_iterator(class_dir, ec)) nodes.push_back(entry.path());
+  std::sort(nodes.begin(), nodes.end());
+  for (const auto& node : nodes) {
+    const fs::path hid_device = fs::canonical(node / "device", ec);
+    if (ec) continue;
+    std::ifstream uevent(hid_device / "uevent");
+    if (!uevent) continue;
+    HidDeviceInfo info;
+    info.path = "/dev/" + node.filename().string();
+    info.parent = hid_device.parent_path().string();
+    std::string line;
+    while (std::getline(uevent, line)) {
+      const auto eq = line.find('=');
+      if (eq == std::string::npos) continue;
+      const std::string key = line.substr(0, eq), value = line.substr(eq + 1);
+      if (key == "HID_NAME") info.product = value;
+      if (key == "HID_UNIQ") info.serial_number = value;
+      if (key == "HID_ID") {
+        unsigned bus = 0, vendor = 0, product = 0;
+        if (std::sscanf(value.c_str(), "%x:%x:%x", &bus, &vendor, &product) == 3) {
+          info.vendor_id = static_cast<std::uint16_t>(vendor);
+          info.product_id = static_cast<std::uint16_t>(product);
+          // linux/input.h: BUS_USB 0x03, BUS_BLUETOOTH 0x05, BUS_I2C 0x18, BUS_SPI 0x1C.
+          info.bus = bus == 0x03 ? HidBus::usb : bus == 0x05 ? HidBus::bluetooth : bus == 0x18 ? HidBus::i2c
+                     : bus == 0x1C ? HidBus::spi : HidBus::unknown;
+        }
+      }
+    }
+    std::ifstream descriptor(hid_device / "report_descriptor", std::ios::binary);
+    if (descriptor)
+      info.report_descriptor = {std::istreambuf_iterator<char>(descriptor), std::istreambuf_iterator<char>()};
+    else
+      info.descriptor_problem = "cannot read " + (hid_device / "report_descriptor").string();
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
 std::vector<HidDeviceInfo> enumerate_hid_devices() {
   init_hidapi();
   std::vector<HidDeviceInfo> out;
@@ -128,6 +177,14 @@ std::vector<HidDeviceInfo> enumerate_hid_devices() {
     out.push_back(std::move(info));
   }
   hid_free_enumeration(list);
+  // Parents for hidapi's devices; the nodes it does not list, from sysfs alone.
+  for (auto& d : enumerate_sysfs_hidraw()) {
+    const auto it = std::find_if(out.begin(), out.end(), [&](const HidDeviceInfo& h) { return h.path == d.path; });
+    if (it == out.end())
+      out.push_back(std::move(d));
+    else
+      it->parent = d.parent;
+  }
   return out;
 }
 
@@ -154,6 +211,8 @@ std::unique_ptr<HidDevice> open_hid_target(const HidTarget& target) {
     throw TransportError(target.kind == HidTarget::Kind::automatic
                              ? std::string("no HID device any decoder claims is present (imuctl hid list shows why)")
                              : "no HID device " + target.text() + " is present");
+  const auto group = find_sensor_group(matches.front(), present);
+  if (group.members.size() > 1) return open_sensor_group(group, open_hidapi_device);
   return open_hidapi_device(matches.front());
 }
 

@@ -34,7 +34,9 @@ class Source {
 
   /// Receives every chunk of bytes a byte-stream device delivers, with the host receive time
   /// (steady clock, ns) the decoder got with it, on the reader thread: what recording writes as a
-  /// raw capture (raw_capture.hpp).
+  /// raw capture (raw_capture.hpp). HID sources, whose data are reports rather than a byte stream,
+  /// deliver the text of a HID recording instead (hid/hid_recording.hpp, its header line first),
+  /// which the recorder stores as it is.
   using RawSink = std::function<void(std::int64_t receive_ns, std::span<const std::uint8_t> bytes)>;
   /// Sources without a byte stream (simulator, replays) ignore it.
   virtual void set_raw_sink(RawSink sink) { (void)sink; }

@@ -8,9 +8,18 @@
 //   descriptor 05 01 09 05 a1 01 …               (repeatable: the bytes are appended)
 //   feature 02 …                                 (what reading that feature report returns, id first)
 //   input 4000 01 7f 80 …                        (an input report arriving 4000 µs after the last one)
+//   input 4000 at=1234567890123 01 7f 80 …       (the same with its host receive time, steady ns)
 //   gone                                         (the device unplugs here)
 // After a `gone`, the next open attempt finds no device; the one after that opens it again and the
 // reports that follow play. Everything else the device was asked to do is kept for inspection.
+// `device` and `descriptor` lines after the first `input` or `gone` are ignored (a recording that
+// went on after imud created its source again repeats them).
+//
+// `imud --record DIR` writes what a HID device delivered in this format, as DIR/<device>/raw.hidrec
+// (HidRecordingWriter): the device, its descriptor, each feature report the decoder read, and each
+// input report with its receive time. `replay:FILE` of such a file (recognised by its first line)
+// runs the reports through the same device loop and decoders as the live device (hid_replay.hpp),
+// the receive times given back as they were, so it yields the samples the device gave.
 
 #include "imud/drivers/hid/hid_device.hpp"
 #include "imud/drivers/hid/hid_target.hpp"
@@ -21,15 +30,21 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace imud::drivers::hid {
 
 struct RecordedReport {
   std::int64_t delay_us = 0;
+  std::optional<std::int64_t> receive_ns;  // `at=`, when the recording has it
   std::vector<std::uint8_t> bytes;
 };
+
+inline constexpr std::string_view kHidRecordingHeader = "# imud hid recording v1";
 
 struct HidRecording {
   HidDeviceInfo device;
@@ -43,11 +58,42 @@ HidRecording parse_hid_recording(const std::string& text, const std::string& nam
 
 /// Hex pairs separated by spaces ("05 01 09"); throws std::invalid_argument on anything else.
 std::vector<std::uint8_t> parse_hex_bytes(const std::string& text);
+/// "05 01 09": what parse_hex_bytes reads.
+std::string hex_bytes(std::span<const std::uint8_t> bytes);
+
+/// True if the file at `path` starts with kHidRecordingHeader.
+bool is_hid_recording(const std::string& path);
+
+/// Writes a live device's exchanges as the text of a recording, a few whole lines per call of
+/// `sink` (Source::RawSink; its time is the receive time of the input report, 0 for other lines).
+class HidRecordingWriter {
+ public:
+  using Sink = std::function<void(std::int64_t receive_ns, std::span<const std::uint8_t> text)>;
+  HidRecordingWriter(Sink sink, std::string uri);
+  /// The header, device and descriptor on the first open; later opens (after gone()) add nothing,
+  /// as the format has one device.
+  void opened(const HidDeviceInfo& device);
+  /// A feature report the decoder read, as the device returned it.
+  void feature(std::span<const std::uint8_t> report);
+  void input(std::int64_t receive_ns, std::span<const std::uint8_t> report);
+  void gone();
+
+ private:
+  void emit(std::int64_t receive_ns, const std::string& text);
+  Sink sink_;
+  std::string uri_;
+  bool started_ = false;
+  std::optional<std::int64_t> last_receive_ns_;
+};
+
+/// Wraps an open device so the feature reports read through it are written to `writer` too.
+std::unique_ptr<HidDevice> recording_device(std::unique_ptr<HidDevice> device, HidRecordingWriter& writer);
 
 class HidPlayback {
  public:
-  /// paced: reports arrive after their recorded delays; otherwise as fast as they are read.
-  explicit HidPlayback(HidRecording recording, bool paced = false);
+  /// speed: reports arrive after their recorded delays divided by it; nullopt: as fast as they are
+  /// read.
+  explicit HidPlayback(HidRecording recording, std::optional<double> speed = std::nullopt);
 
   /// An opener for HidSource (it ignores the target: the recording is the device).
   std::function<std::unique_ptr<HidDevice>(const HidTarget&)> opener();

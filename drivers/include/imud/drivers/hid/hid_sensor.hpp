@@ -80,6 +80,14 @@ struct LayoutSearch {
 
 LayoutSearch find_sensor_layout(const ReportDescriptor& descriptor);
 
+/// Which of the three vectors a descriptor has at all (a hub's lone accelerometer has no gyrometer,
+/// so find_sensor_layout declines it; sensor_group.hpp joins it to its siblings).
+struct SensorQuantities {
+  bool gyro = false, accel = false, mag = false;
+  bool any() const { return gyro || accel || mag; }
+};
+SensorQuantities sensor_quantities(const ReportDescriptor& descriptor);
+
 struct SensorReading {
   std::uint8_t report_id = 0;
   std::optional<Eigen::Vector3d> gyro_rad_s;

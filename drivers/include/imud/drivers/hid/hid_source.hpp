@@ -8,9 +8,12 @@
 // retry. A permission error names the node and the udev rule. The decoder is chosen on every open
 // (the device may have changed) and prepared again (calibration, reporting switched on).
 // Bad reports are dropped and counted; a rate-limited line (at most every 10 s) gives the counts.
+// With a raw sink (recording), everything the device delivers goes to it as the text of a HID
+// recording (hid_recording.hpp), which `replay:` plays back through this same loop.
 
 #include "imud/drivers/device_uri.hpp"
 #include "imud/drivers/hid/hid_device.hpp"
+#include "imud/drivers/hid/hid_recording.hpp"
 #include "imud/drivers/hid/hid_target.hpp"
 #include "imud/drivers/hid/report_decoder.hpp"
 #include "imud/drivers/source.hpp"
@@ -60,7 +63,11 @@ class HidSource final : public Source {
   const std::string& uri() const override { return uri_; }
   std::string driver() const override;
 
-  bool connected() const { return connected_.load(); }
+  /// Recording: the device's exchanges as HID recording text (HidRecordingWriter). Call before the
+  /// first read.
+  void set_raw_sink(RawSink sink) override;
+
+  bool connected() const override { return connected_.load(); }
   std::uint64_t opens() const { return opens_.load(); }
   HidSourceCounters counters() const;
 
@@ -86,6 +93,7 @@ class HidSource final : public Source {
   std::uint64_t last_reported_errors_ = 0;
   std::chrono::steady_clock::time_point last_error_log_{};
   std::array<std::uint8_t, 16384> buffer_{};  // hidraw's largest report
+  std::unique_ptr<HidRecordingWriter> recording_;
 };
 
 std::unique_ptr<Source> make_hid_source(const DeviceUri& uri);
