@@ -1,10 +1,12 @@
-# Sourced by scripts/run and scripts/test: installs the Debian packages imud builds with, once, and
-# the live display's front-end libraries from the npm registry (package-lock.json pins them).
+# Sourced by the scripts: installs the Debian packages imud needs, once, and the live display's
+# front-end libraries from the npm registry (package-lock.json pins them). Two lists:
+#   imud_install_deps       what building and running imud needs (scripts/run, scripts/broad-table)
+#   imud_install_test_deps  that and what the test suite, the sanitizer pass and the fuzzers need
+#                           (scripts/test, scripts/fuzz)
 # Everything else comes from Debian's archive; the build itself never downloads anything.
 
-IMUD_DEB_PACKAGES=(
-  build-essential cmake ninja-build pkg-config
-  clang-14 libclang-rt-14-dev  # the sanitizer pass and the libFuzzer harnesses (scripts/test, scripts/fuzz)
+IMUD_RUN_PACKAGES=(
+  build-essential cmake ninja-build pkg-config  # the build
   libeigen3-dev        # linear algebra, quaternions
   libspdlog-dev        # logging with named loggers
   libcli11-dev         # command-line parsing
@@ -13,25 +15,31 @@ IMUD_DEB_PACKAGES=(
   libasio-dev          # event loop and sockets (standalone Asio)
   libserialport-dev    # serial ports
   libhidapi-dev        # USB HID devices
-  libgtest-dev libgmock-dev  # tests
-  libbenchmark-dev     # benchmarks
-  tmux                 # end-to-end test of imuctl watch's screen
   libboost-dev         # Boost.Beast: the live display's HTTP and WebSocket server
-  chromium             # headless browser for the live display's end-to-end test
-  systemd              # systemd-analyze: the service unit's check (tests/packaging)
   libmosquitto-dev     # MQTT client library: publishing to a broker (--mqtt)
-  mosquitto            # MQTT broker the MQTT tests start on a loopback port of their own
-  openssl              # the MQTT TLS test makes its certificates
 )
 
-imud_install_deps() {
+IMUD_TEST_PACKAGES=(
+  clang-14 libclang-rt-14-dev  # the sanitizer pass and the libFuzzer harnesses (scripts/test, scripts/fuzz)
+  libgtest-dev libgmock-dev    # the test suites
+  libbenchmark-dev     # benchmarks (bench/, built by the test pass)
+  tmux                 # end-to-end test of imuctl watch's screen
+  chromium             # headless browser for the live display's end-to-end test
+  systemd              # systemd-analyze: the service unit's check (tests/packaging)
+  mosquitto            # MQTT broker the MQTT tests start on a loopback port of their own
+  openssl              # the MQTT TLS test makes its certificates
+  man-db groff-base    # man -l: the man pages' check (tests/man)
+)
+
+# imud_install_packages PKG...: apt-get installs those of them that are missing.
+imud_install_packages() {
   local missing=()
   local pkg
-  for pkg in "${IMUD_DEB_PACKAGES[@]}"; do
+  for pkg in "$@"; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
   done
-  # Node.js and npm install the page's libraries and run the browser test; a machine that has them
-  # from elsewhere (NodeSource) keeps its own.
+  # Node.js and npm install the page's libraries (and run the browser test); a machine that has
+  # them from elsewhere (NodeSource) keeps its own.
   command -v node > /dev/null && command -v npm > /dev/null || missing+=(nodejs npm)
   if ((${#missing[@]} > 0)); then
     echo "imud: installing Debian packages: ${missing[*]}"
@@ -40,18 +48,32 @@ imud_install_deps() {
     "${sudo[@]}" apt-get update -qq
     DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
   fi
-  imud_install_web_deps
 }
 
-# three.js, uPlot (served to the page) and playwright-core (drives Chromium in the test), at the
-# versions package-lock.json pins; again only when the lock file changed since the last install.
+imud_install_deps() {
+  imud_install_packages "${IMUD_RUN_PACKAGES[@]}"
+  imud_install_web_deps run
+}
+
+imud_install_test_deps() {
+  imud_install_packages "${IMUD_RUN_PACKAGES[@]}" "${IMUD_TEST_PACKAGES[@]}"
+  imud_install_web_deps test
+}
+
+# three.js and uPlot (served to the page), and for the tests playwright-core (drives Chromium), at
+# the versions package-lock.json pins; again only when the lock file changed since the last install
+# (or, for the tests, when the test tool is not there yet).
 imud_install_web_deps() {
   local root
   root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
   local stamp="$root/node_modules/.package-lock.json"
-  [[ -f "$stamp" && ! "$root/package-lock.json" -nt "$stamp" ]] && return 0
-  echo "imud: installing the live display's npm packages (npm ci)"
-  (cd "$root" && npm ci --no-audit --no-fund --loglevel=error)
+  local omit=(--omit=dev)
+  [[ $1 == test ]] && omit=()
+  if [[ -f "$stamp" && ! "$root/package-lock.json" -nt "$stamp" ]]; then
+    [[ $1 == run || -d "$root/node_modules/playwright-core" ]] && return 0
+  fi
+  echo "imud: installing the live display's npm packages (npm ci${omit:+ ${omit[*]}})"
+  (cd "$root" && npm ci "${omit[@]}" --no-audit --no-fund --loglevel=error)
 }
 
 # Number of parallel build jobs: all cores, but leave memory headroom for Eigen-heavy files.
