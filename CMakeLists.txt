@@ -29,6 +29,7 @@ add_subdirectory(fusion)
 add_subdirectory(formats)
 add_subdirectory(sim)
 add_subdirectory(drivers)
+include(cmake/build_info.cmake)
 add_subdirectory(daemon)
 include(cmake/install.cmake)
 

@@ -1,5 +1,6 @@
 # `cmake --install BUILD [--prefix /usr/local]`: the binaries, the live display's page and the two
-# libraries it loads, the service (systemd unit, its user, an example config) and the udev rules.
+# libraries it loads, the service (systemd unit, its user, an example config), the udev rules and
+# the man pages.
 include(GNUInstallDirs)
 
 install(TARGETS imud imuctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -27,3 +28,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/packaging/udev/70-imud-hid.rules ${PROJECT_S
         DESTINATION ${IMUD_UDEV_RULES_DIR})
 install(FILES ${PROJECT_SOURCE_DIR}/packaging/systemd/imud.toml DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/daemon/PROTOCOL.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The man pages, as cmake/build_info.cmake made them from man/*.in.
+install(FILES ${PROJECT_BINARY_DIR}/man/imud.8 DESTINATION ${CMAKE_INSTALL_MANDIR}/man8)
+install(FILES ${PROJECT_BINARY_DIR}/man/imuctl.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${PROJECT_BINARY_DIR}/man/imud.toml.5 DESTINATION ${CMAKE_INSTALL_MANDIR}/man5)

@@ -6,6 +6,7 @@ add_library(imud_daemon_core
   lib/client_session.cpp
   lib/server.cpp
   lib/config.cpp
+  lib/layered_settings.cpp
   lib/recorder.cpp
   lib/device_runner.cpp
   lib/daemon.cpp
@@ -40,6 +41,13 @@ target_link_libraries(imud_daemon_core PRIVATE PkgConfig::libmosquitto)
 set_source_files_properties(lib/http_server.cpp PROPERTIES COMPILE_DEFINITIONS
   "IMUD_WEB_ROOT=\"${PROJECT_SOURCE_DIR}/web\";IMUD_NODE_MODULES=\"${PROJECT_SOURCE_DIR}/node_modules\"")
 
+# --help's device text and --version (cmake/build_info.cmake generates the header it reads).
+add_library(imud_build_info STATIC build_info/build_info.cpp)
+target_include_directories(imud_build_info PUBLIC build_info PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(imud_build_info PRIVATE Eigen3::Eigen spdlog::spdlog CLI11::CLI11 tomlplusplus::tomlplusplus
+  nlohmann_json::nlohmann_json Boost::headers PkgConfig::libserialport PkgConfig::hidapi PkgConfig::libmosquitto)
+imud_target_defaults(imud_build_info)
+
 add_executable(imuctl
   imuctl/main.cpp
   imuctl/cmd_sim.cpp
@@ -51,7 +59,7 @@ add_executable(imuctl
   imuctl/cmd_hid.cpp
   imuctl/stop_signal.cpp
 )
-target_link_libraries(imuctl PRIVATE imud_daemon_core imud::sim imud::formats imud::fusion CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(imuctl PRIVATE imud_build_info imud_daemon_core imud::sim imud::formats imud::fusion CLI11::CLI11 spdlog::spdlog)
 imud_target_defaults(imuctl)
 # One translation unit for all commands: each includes CLI11, which is header-only, so its code was
 # compiled (and, under the sanitizers, instrumented) once per command file.
@@ -61,7 +69,7 @@ imud_glue_code(imuctl)
 add_executable(imud
   imud/main.cpp
 )
-target_link_libraries(imud PRIVATE imud_daemon_core imud::drivers imud::sim imud::fusion CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(imud PRIVATE imud_build_info imud_daemon_core imud::drivers imud::sim imud::fusion CLI11::CLI11 spdlog::spdlog)
 imud_target_defaults(imud)
 imud_glue_code(imud)
 

@@ -64,7 +64,7 @@ int run_dump(const DumpOptions& o) {
 
 void add_dump_command(CLI::App& app) {
   auto options = std::make_shared<DumpOptions>();
-  auto* cmd = app.add_subcommand("dump", "print the daemon's JSON stream, one object per line");
+  auto* cmd = app.add_subcommand("dump", "Print the daemon's JSON stream, one object per line");
   cmd->add_option("address", options->address, "imud's HOST:PORT")->capture_default_str();
   cmd->add_option("--rate", options->rate_hz, "at most this many reports per second per device (0: all)");
   cmd->add_flag("--imu", options->imu, "also the raw measurements (class IMU)");

@@ -1,6 +1,7 @@
 // imuctl fuse: runs the tracker (the same code the daemon uses) over an IMU CSV file and writes one
 // estimate per accepted sample as a TUM trajectory, with the input's timestamps.
 #include "commands.hpp"
+#include "layered_settings.hpp"
 
 #include "imud/formats/euroc_csv.hpp"
 #include "imud/formats/format_error.hpp"
@@ -38,6 +39,7 @@ struct FuseOptions {
   std::optional<double> accel_rejection;
   std::optional<double> accel_lowpass;
   double latency_s = 0.0;
+  fusion::LayeredParams layered;  // --layered.NAME, bound to the settings table
 };
 
 /// "w,x,y,z" → quaternion (normalized); nullopt when malformed or zero.
@@ -84,6 +86,7 @@ int run_fuse(const FuseOptions& o) {
     config.initial_q_world_body = *q;
   }
   config.gap_threshold_s = o.gap_threshold_s;
+  config.layered = o.layered;
   if (o.accel_gain) config.complementary.accel_gain_per_s = *o.accel_gain;
   if (o.mag_gain) config.complementary.mag_gain_per_s = *o.mag_gain;
   if (o.integral_gain) config.complementary.integral_gain_per_s2 = *o.integral_gain;
@@ -149,6 +152,33 @@ int run_fuse(const FuseOptions& o) {
   return 0;
 }
 
+/// --layered.NAME for every setting of [device.layered] in the configuration file: the same name,
+/// unit and range (layered_settings.hpp).
+void add_layered_options(CLI::App& cmd, fusion::LayeredParams& params) {
+  const std::string group = "Layered filter (the configuration file's [device.layered], same names)";
+  for (const auto& s : daemon::layered_settings()) {
+    const std::string name = "--layered." + std::string(s.name);
+    const std::string unit = s.unit.empty() || s.unit == "1" ? "" : "[" + std::string(s.unit) + "] ";
+    const std::string doc = unit + std::string(s.doc) + "; default " + daemon::default_text(s) +
+                            (s.flag ? "" : "; " + daemon::range_text(s));
+    if (s.flag) {
+      cmd.add_option(name, s.flag(params), doc)->group(group);
+      continue;
+    }
+    const daemon::LayeredSetting* setting = &s;
+    cmd.add_option(name, s.number(params), doc)
+        ->group(group)
+        ->check(CLI::Validator(
+            [setting](std::string& text) -> std::string {
+              const auto v = formats::parse_double(text);
+              if (!v) return "expected a number, not '" + text + "'";
+              const auto error = daemon::range_error(*setting, *v);
+              return error ? *error : std::string();
+            },
+            "", ""));
+  }
+}
+
 }  // namespace
 
 void add_fuse_command(CLI::App& app) {
@@ -156,7 +186,7 @@ void add_fuse_command(CLI::App& app) {
   std::string filters;
   for (const auto& name : fusion::known_filter_names()) filters += (filters.empty() ? "" : ", ") + name;
   CLI::App* cmd = app.add_subcommand(
-      "fuse", "run the orientation tracker over an IMU CSV file (EuRoC / TUM-VI imu0/data.csv, "
+      "fuse", "Run the orientation tracker over an IMU CSV file (EuRoC / TUM-VI imu0/data.csv, "
               "optional magnetometer columns in uT) and write a TUM trajectory");
   cmd->add_option("input", opts->input, "IMU CSV file")->required();
   cmd->add_option("--out,-o", opts->output, "output TUM trajectory file")->required();
@@ -184,6 +214,7 @@ void add_fuse_command(CLI::App& app) {
                   "layered: the sensor's readings lag the motion by this much [s]; the published "
                   "orientation is predicted ahead by it with the current rate; 0: off")
       ->capture_default_str();
+  add_layered_options(*cmd, opts->layered);
   cmd->callback([opts] {
     try {
       exit_code() = run_fuse(*opts);

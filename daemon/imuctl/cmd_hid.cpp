@@ -104,10 +104,11 @@ int run_describe(const std::string& what) {
 void add_hid_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("hid", "HID devices: list them, or show a report descriptor");
   cmd->require_subcommand(1);
-  auto* list = cmd->add_subcommand("list", "HID devices present, with the decoder that would read each (or why none)");
+  auto* list =
+      cmd->add_subcommand("list", "List the HID devices present, with the decoder that would read each (or why none)");
   list->callback([] { exit_code() = run_list(); });
   auto what = std::make_shared<std::string>();
-  auto* describe = cmd->add_subcommand("describe", "parse a report descriptor: a /dev/hidrawN, a recording, or a file");
+  auto* describe = cmd->add_subcommand("describe", "Parse a report descriptor: a /dev/hidrawN, a recording, or a file");
   describe->add_option("source", *what, "/dev/hidrawN, an imud HID recording, or a descriptor file (binary or hex text)")
       ->required();
   describe->callback([what] { exit_code() = run_describe(*what); });

@@ -159,7 +159,7 @@ int run_watch(const WatchOptions& o) {
 
 void add_watch_command(CLI::App& app) {
   auto options = std::make_shared<WatchOptions>();
-  auto* cmd = app.add_subcommand("watch", "live terminal view of a running imud");
+  auto* cmd = app.add_subcommand("watch", "Live terminal view of a running imud");
   cmd->add_option("address", options->address, "imud's HOST:PORT")->capture_default_str();
   cmd->add_option("--rate", options->rate_hz, "updates per second asked from the daemon")->capture_default_str();
   cmd->add_option("--frame", options->frame, "world frame of the angles")->check(CLI::IsMember({"ENU", "NED"}));

@@ -1,11 +1,13 @@
 // imuctl: the tool for people. Subcommands live in cmd_*.cpp.
 
+#include "build_info.hpp"
 #include "commands.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include <exception>
+#include <string>
 
 int& imud::imuctl::exit_code() {
   static int code = 0;
@@ -21,6 +23,14 @@ int main(int argc, char** argv) {
   imud::imuctl::add_watch_command(app);
   imud::imuctl::add_dump_command(app);
   imud::imuctl::add_hid_command(app);
+  app.set_version_flag("--version", imud::build_info::version_text("imuctl"), imud::build_info::kVersionFlagHelp);
+  // The device URIs under the help of imuctl and of its HID commands, a pointer to them elsewhere.
+  const std::string devices(imud::build_info::device_uris());
+  app.footer(devices);
+  for (CLI::App* cmd : app.get_subcommands({})) {
+    cmd->footer(cmd->get_name() == "hid" ? devices : "Device URIs: imuctl --help, or README.md, section \"Devices\".");
+    for (CLI::App* sub : cmd->get_subcommands({})) sub->footer(devices);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

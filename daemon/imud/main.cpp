@@ -1,5 +1,6 @@
 // imud: the daemon. Flags → configuration → run; everything else is in the daemon library.
 
+#include "build_info.hpp"
 #include "config.hpp"
 #include "daemon.hpp"
 
@@ -34,10 +35,12 @@ int main(int argc, char** argv) {
   std::string log_level;
   std::string http;
   std::string mqtt;
+  app.set_version_flag("--version", imud::build_info::version_text("imud"), imud::build_info::kVersionFlagHelp);
+  app.footer(std::string(imud::build_info::device_uris()));
   app.add_option("--config", config_file, "TOML configuration file (flags override it)")->check(CLI::ExistingFile);
   app.add_option("--device", devices,
-                 "device URI, repeatable: sim:NAME, sim:FILE.toml, replay:FILE.csv[?speed=N|max][&loop=1] "
-                 "(replaces the config's devices; none at all: the built-in simulated IMU)");
+                 "device URI, repeatable: serial:, hid:, sim:, replay: (below; replaces the config's "
+                 "devices; none at all: the built-in simulated IMU)");
   app.add_option("--listen", listen, "HOST:PORT to serve clients on, repeatable (default 127.0.0.1:2948; port 0: any)");
   app.add_option("--http", http,
                  "HOST:PORT to serve the live display on, e.g. 127.0.0.1:8948 (port 0: any; off by default)");
@@ -54,13 +57,15 @@ int main(int argc, char** argv) {
   }
 
   imud::daemon::DaemonConfig config;
+  bool started_on_simulator = false;
   try {
     if (!config_file.empty()) config = imud::daemon::load_config_file(config_file);
     if (!devices.empty()) {
       config.devices.clear();
       for (const auto& uri : devices) config.devices.push_back(imud::daemon::DeviceConfig{uri, {}, {}});
     }
-    if (config.devices.empty())
+    started_on_simulator = config.devices.empty();
+    if (started_on_simulator)
       config.devices.push_back(imud::daemon::DeviceConfig{std::string(imud::daemon::kDefaultDeviceUri), {}, {}});
     if (!listen.empty()) {
       config.server.listen.clear();
@@ -90,6 +95,11 @@ int main(int argc, char** argv) {
   }
 
   setup_logging(config.log_level);
+  if (started_on_simulator)
+    spdlog::get("daemon")->info("no device given: running the built-in simulator ({}); for real hardware use "
+                                "--device serial:/dev/ttyUSB0?protocol=auto or hid:VID:PID (imud --help lists "
+                                "them)",
+                                imud::daemon::kDefaultDeviceUri);
   try {
     return imud::daemon::run_daemon(config);
   } catch (const std::exception& e) {

@@ -1,5 +1,7 @@
 #include "config.hpp"
 
+#include "layered_settings.hpp"
+
 #include <toml++/toml.h>
 
 #include <cmath>
@@ -93,10 +95,38 @@ class Reader {
     }
   }
 
+  /// [device.layered] and its [bias] and [mag] tables: the names, units and ranges of
+  /// layered_settings() (the same table `imuctl fuse --layered.NAME` reads).
+  void layered(const toml::table& t, const std::string& p, const std::string& sub,
+               fusion::LayeredParams& params) const {
+    for (const auto& [k, n] : t) {
+      const std::string name = sub + std::string(k.str());
+      if (sub.empty() && (k == "bias" || k == "mag") && n.is_table()) {
+        layered(*n.as_table(), p + name + ".", name + ".", params);
+        continue;
+      }
+      const LayeredSetting* s = find_layered_setting(name);
+      if (!s) {
+        std::string list;
+        for (const auto& known : layered_settings())
+          list += (list.empty() ? "" : ", ") + std::string(known.name);
+        fail(k.source(), p + std::string(k.str()), "unknown key (known here: " + list + ")");
+      }
+      if (s->flag) {
+        s->flag(params) = boolean(n, p + std::string(k.str()));
+        continue;
+      }
+      const double v = number(n, p + std::string(k.str()), -std::numeric_limits<double>::max());
+      if (const auto error = range_error(*s, v)) fail(n.source(), p + std::string(k.str()), *error);
+      s->number(params) = v;
+    }
+  }
+
   DeviceConfig device(const toml::table& t, const std::string& p) const {
-    check_keys(t, p, {"uri", "name", "filter", "integrator", "axis_remap", "initial_q_world_body", "gap_threshold_s",
-                      "startup_s", "gyro_range_rad_s", "accel_range_m_s2", "mag_range_uT", "complementary", "rest",
-                      "gyro_bias", "latency_s"});
+    check_keys(t, p,
+               {"uri", "name", "filter", "integrator", "axis_remap", "initial_q_world_body",
+                "gap_threshold_s", "startup_s", "gyro_range_rad_s", "accel_range_m_s2", "mag_range_uT",
+                "complementary", "rest", "gyro_bias", "latency_s", "layered"});
     DeviceConfig d;
     auto& tc = d.tracker;
     const auto* uri = t.get("uri");
@@ -141,6 +171,7 @@ class Reader {
       if (k == "accel_range_m_s2") tc.accel_range_m_s2 = number(n, key, 0, false);
       if (k == "mag_range_uT") tc.mag_range_uT = number(n, key, 0, false);
       if (k == "complementary") complementary(table(n, key), key + ".", tc.complementary);
+      if (k == "layered") layered(table(n, key), key + ".", "", tc.layered);
       if (k == "rest") {
         const auto& r = table(n, key);
         check_keys(r, key + ".", {"gyro_threshold_rad_s", "accel_threshold_m_s2", "max_bias_rad_s", "min_duration_s",

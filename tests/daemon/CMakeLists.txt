@@ -5,6 +5,7 @@ imud_add_test_suite(imud_daemon_tests
   server_test.cpp
   session_timeline_test.cpp
   log_budget_test.cpp
+  layered_settings_test.cpp
 )
 target_link_libraries(imud_daemon_tests PRIVATE imud_daemon_core)
 imud_glue_code(imud_daemon_tests)

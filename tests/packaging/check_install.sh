@@ -19,7 +19,8 @@ for f in usr/local/bin/imud usr/local/bin/imuctl \
          usr/local/share/imud/node_modules/uplot/dist/uPlot.esm.js \
          lib/systemd/system/imud.service usr/lib/sysusers.d/imud.conf \
          lib/udev/rules.d/70-imud-hid.rules lib/udev/rules.d/70-imud-serial.rules \
-         usr/local/share/doc/imud/examples/imud.toml; do
+         usr/local/share/doc/imud/examples/imud.toml \
+         usr/local/share/man/man8/imud.8 usr/local/share/man/man1/imuctl.1 usr/local/share/man/man5/imud.toml.5; do
   [[ -e "$dest/$f" ]] || { echo "not installed: /$f"; exit 1; }
 done
 if [[ -e "$dest/usr/local/share/imud/node_modules/playwright-core" ]]; then
