@@ -24,8 +24,10 @@ endif()
 configure_file(${PROJECT_SOURCE_DIR}/daemon/build_info/build_info_text.hpp.in
                ${PROJECT_BINARY_DIR}/generated/build_info_text.hpp @ONLY)
 
-# The man pages: man/*.in with @IMUD_DEVICE_URIS_ROFF@ (the same text, as roff no-fill lines) and
-# @PROJECT_VERSION@ filled in, written to BUILD/man/ and installed from there.
+# The man pages: man/*.in with @IMUD_DEVICE_URIS_ROFF@ (the same text, as roff no-fill lines),
+# @PROJECT_VERSION@ and the documentation directory filled in, written to BUILD/man/ and installed
+# from there.
+include(GNUInstallDirs)
 string(REPLACE "\\" "\\e" IMUD_DEVICE_URIS_ROFF "${IMUD_DEVICE_URIS}")
 string(REPLACE "-" "\\-" IMUD_DEVICE_URIS_ROFF "${IMUD_DEVICE_URIS_ROFF}")
 string(REGEX REPLACE "(^|\n)([.'])" "\\1\\\\&\\2" IMUD_DEVICE_URIS_ROFF "${IMUD_DEVICE_URIS_ROFF}")
