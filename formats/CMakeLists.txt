@@ -4,6 +4,8 @@ add_library(imud_formats
   src/euroc_csv.cpp
   src/tum_trajectory.cpp
   src/text_file_writer.cpp
+  src/valid_range.cpp
+  src/regular_file.cpp
 )
 add_library(imud::formats ALIAS imud_formats)
 target_include_directories(imud_formats PUBLIC include)

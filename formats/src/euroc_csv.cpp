@@ -2,6 +2,7 @@
 
 #include "imud/formats/format_error.hpp"
 #include "imud/formats/number_text.hpp"
+#include "imud/formats/valid_range.hpp"
 
 #include <limits>
 
@@ -20,6 +21,7 @@ std::string EurocCsvReader::parse_line(std::string_view line, fusion::ImuSample&
   if (n != 7 && n != 10) return "expected 7 or 10 comma-separated columns, found " + std::to_string(n);
   const auto t = parse_int64(f[0]);
   if (!t) return "timestamp [ns] is not an integer: '" + std::string(f[0]) + "'";
+  if (auto out_of_range = range_error("timestamp [ns]", *t, kTimestampNsRange)) return *out_of_range;
   double v[9];
   for (std::size_t k = 1; k < n; ++k) {
     const auto d = parse_double(f[k]);
@@ -38,6 +40,14 @@ bool EurocCsvReader::next(fusion::ImuSample& sample) {
   std::string_view line;
   while (lines_.next(line)) {
     if (line.empty() || line.front() == '#') continue;
+    if (lines_.last_line_unterminated()) {
+      // Cut short by a crash or a full disk: whatever it holds may be a number cut in the middle,
+      // so it is skipped even when it parses, and even when bad lines are otherwise errors.
+      cut_last_line_ = lines_.line_number();
+      if (skipped_lines_++ == 0)
+        first_skip_reason_ = "line " + std::to_string(cut_last_line_) + ": cut short (no final newline)";
+      return false;
+    }
     std::string why = parse_line(line, sample);
     if (why.empty()) return true;
     if (!options_.skip_bad_lines) throw FormatError(lines_.path(), lines_.line_number(), why);

@@ -1,8 +1,7 @@
 #include "imud/formats/line_reader.hpp"
 
-#include "imud/formats/format_error.hpp"
+#include "imud/formats/regular_file.hpp"
 
-#include <cerrno>
 #include <cstring>
 
 namespace imud::formats {
@@ -12,9 +11,7 @@ constexpr std::size_t kChunkBytes = 1 << 20;
 }
 
 LineReader::LineReader(const std::string& path)
-    : path_(path), file_(std::fopen(path.c_str(), "rb"), &std::fclose), buffer_(kChunkBytes) {
-  if (!file_) throw FormatError(path, 0, std::string("cannot open: ") + std::strerror(errno));
-}
+    : path_(path), file_(open_regular_file(path)), buffer_(kChunkBytes) {}
 
 bool LineReader::refill() {
   if (eof_) return false;
@@ -54,6 +51,7 @@ bool LineReader::next(std::string_view& line) {
         if (len > 0 && s[len - 1] == '\r') --len;
         line = std::string_view(s, len);
         ++line_number_;
+        unterminated_ = true;
         return true;
       }
       return false;

@@ -3,6 +3,7 @@
 #include "imud/formats/format_error.hpp"
 #include "imud/formats/line_reader.hpp"
 #include "imud/formats/number_text.hpp"
+#include "imud/formats/valid_range.hpp"
 
 #include <cerrno>
 #include <cstring>
@@ -26,12 +27,17 @@ std::size_t split_whitespace(std::string_view line, std::string_view* fields, st
 }
 }  // namespace
 
-std::vector<TumPose> read_tum_file(const std::string& path) {
+std::vector<TumPose> read_tum_file(const std::string& path, std::size_t* cut_last_line) {
   LineReader lines(path);
   std::vector<TumPose> poses;
   std::string_view line;
+  if (cut_last_line) *cut_last_line = 0;
   while (lines.next(line)) {
     if (line.empty() || line.front() == '#') continue;
+    if (lines.last_line_unterminated()) {  // cut short by a crash or a full disk (see EurocCsvReader)
+      if (cut_last_line) *cut_last_line = lines.line_number();
+      break;
+    }
     std::string_view f[8];
     const std::size_t n = split_whitespace(line, f, 8);
     if (n == 0) continue;
@@ -41,6 +47,8 @@ std::vector<TumPose> read_tum_file(const std::string& path) {
     TumPose pose;
     const auto t = parse_seconds_to_ns(f[0]);
     if (!t) throw FormatError(path, lines.line_number(), "time is not a number: '" + std::string(f[0]) + "'");
+    if (auto out_of_range = range_error("time [ns]", *t, kTimestampNsRange))
+      throw FormatError(path, lines.line_number(), *out_of_range);
     pose.timestamp_ns = *t;
     double v[7];
     for (int k = 0; k < 7; ++k) {

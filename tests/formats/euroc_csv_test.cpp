@@ -35,9 +35,9 @@ TEST(EurocCsv, ReadsRealEurocLines) {
   EXPECT_FALSE(reader.next(s));
 }
 
-TEST(EurocCsv, ReadsMagnetometerColumnsAndALastLineWithoutNewline) {
+TEST(EurocCsv, ReadsMagnetometerColumns) {
   TempDir dir;
-  EurocCsvReader reader(dir.write("m.csv", "#h\n0,1,2,3,4,5,6,7,8,9\n3500000,0,0,0,0,0,9.8,10,20,-40"));
+  EurocCsvReader reader(dir.write("m.csv", "#h\n0,1,2,3,4,5,6,7,8,9\n3500000,0,0,0,0,0,9.8,10,20,-40\n"));
   fusion::ImuSample s;
   ASSERT_TRUE(reader.next(s));
   EXPECT_EQ(*s.mag_uT, Eigen::Vector3d(7, 8, 9));
@@ -45,6 +45,50 @@ TEST(EurocCsv, ReadsMagnetometerColumnsAndALastLineWithoutNewline) {
   EXPECT_EQ(s.timestamp_ns, 3'500'000);
   EXPECT_EQ(*s.mag_uT, Eigen::Vector3d(10, 20, -40));
   EXPECT_FALSE(reader.next(s));
+  EXPECT_EQ(reader.cut_last_line(), 0u);
+}
+
+TEST(EurocCsv, ALastLineWithoutNewlineIsSkippedAsCutEvenWhenItParses) {
+  // "9.8" cut to "9." by a full disk still parses, to a wrong value: the line is skipped either way,
+  // also when bad lines are otherwise errors.
+  TempDir dir;
+  for (const char* last : {"3500000,0,0,0,0,0,9.", "3500000,0,0"}) {
+    EurocCsvReader reader(dir.write("cut.csv", std::string("#h\n0,1,2,3,4,5,6\n") + last));
+    fusion::ImuSample s;
+    ASSERT_TRUE(reader.next(s));
+    EXPECT_EQ(s.timestamp_ns, 0);
+    EXPECT_FALSE(reader.next(s)) << last;
+    EXPECT_EQ(reader.cut_last_line(), 3u);
+    EXPECT_EQ(reader.skipped_lines(), 1u);
+    EXPECT_EQ(reader.first_skip_reason(), "line 3: cut short (no final newline)");
+  }
+}
+
+TEST(EurocCsv, TimestampsBeyondTwoToTheSixtyTwoNanosecondsAreMalformed) {
+  TempDir dir;
+  const std::string path = dir.write("t.csv", "4611686018427387904,0,0,0,0,0,9.8\n-9223372036854775808,0,0,0,0,0,9.8\n");
+  EurocCsvReader reader(path);
+  fusion::ImuSample s;
+  ASSERT_TRUE(reader.next(s));  // 2^62 itself is valid
+  EXPECT_EQ(s.timestamp_ns, 4611686018427387904);
+  try {
+    reader.next(s);
+    FAIL() << "expected FormatError";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.csv:2: timestamp [ns] = -9223372036854775808 is outside its valid range"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(EurocCsv, WhatIsNotARegularFileIsRefusedWithoutReading) {
+  try {
+    EurocCsvReader reader("/dev/zero");
+    FAIL() << "expected FormatError";
+  } catch (const FormatError& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/zero: is a character device, not a regular file");
+  }
+  EXPECT_THROW(EurocCsvReader("/tmp"), FormatError);
 }
 
 TEST(EurocCsv, BadLineFailsWithItsLineNumber) {

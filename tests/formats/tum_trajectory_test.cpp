@@ -27,6 +27,16 @@ TEST(Tum, ReadsBroadStyleLinesWithNan) {
   EXPECT_EQ(poses[1].q_world_body.x(), 0.0);
 }
 
+TEST(Tum, ALastLineWithoutNewlineIsSkippedAndReported) {
+  TempDir dir;
+  std::size_t cut = 99;
+  const auto poses = read_tum_file(dir.write("cut.tum", "0 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n2 0 0 0 0"), &cut);
+  EXPECT_EQ(poses.size(), 2u);
+  EXPECT_EQ(cut, 3u);
+  EXPECT_EQ(read_tum_file(dir.write("whole.tum", "0 0 0 0 0 0 0 1\n"), &cut).size(), 1u);
+  EXPECT_EQ(cut, 0u);
+}
+
 TEST(Tum, MalformedLineNamesTheLine) {
   TempDir dir;
   const std::string path = dir.write("bad.tum", "0 0 0 0 0 0 0 1\n1 0 0 0 0 0 1\n");

@@ -22,12 +22,15 @@ struct CsvReadOptions {
 class EurocCsvReader {
  public:
   explicit EurocCsvReader(const std::string& path, CsvReadOptions options = {});
-  /// Next sample; false at end of file.
+  /// Next sample; false at end of file. A last line without a final newline is skipped as cut short
+  /// (and counted), never an error: see cut_last_line().
   bool next(fusion::ImuSample& sample);
   std::size_t skipped_lines() const { return skipped_lines_; }
   /// The first skipped line's number and reason, for a summary message; empty if none.
   const std::string& first_skip_reason() const { return first_skip_reason_; }
   const std::string& path() const { return lines_.path(); }
+  /// The number of the last line when it was skipped for having no final newline; 0 otherwise.
+  std::size_t cut_last_line() const { return cut_last_line_; }
 
  private:
   /// Empty string on success, else why the line is malformed.
@@ -36,6 +39,7 @@ class EurocCsvReader {
   LineReader lines_;
   CsvReadOptions options_;
   std::size_t skipped_lines_ = 0;
+  std::size_t cut_last_line_ = 0;
   std::string first_skip_reason_;
 };
 

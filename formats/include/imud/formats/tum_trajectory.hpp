@@ -24,8 +24,10 @@ struct TumPose {
   bool has_orientation() const { return q_world_body.coeffs().allFinite(); }
 };
 
-/// Reads a whole TUM file. Throws FormatError with the line number on a malformed line.
-std::vector<TumPose> read_tum_file(const std::string& path);
+/// Reads a whole TUM file. Throws FormatError with the line number on a malformed line. A last line
+/// without a final newline (cut short by a crash or a full disk) is skipped, never an error; its
+/// number goes to `cut_last_line` (0 when there is none).
+std::vector<TumPose> read_tum_file(const std::string& path, std::size_t* cut_last_line = nullptr);
 
 /// How TumWriter prints numbers. Time always keeps nine decimals (exact to the ns).
 enum class TumPrecision {
