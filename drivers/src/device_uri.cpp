@@ -1,5 +1,7 @@
 #include "imud/drivers/device_uri.hpp"
 
+#include "imud/formats/number_text.hpp"
+
 #include <stdexcept>
 
 namespace imud::drivers {
@@ -8,6 +10,30 @@ std::optional<std::string> DeviceUri::param(const std::string& key) const {
   const auto it = params.find(key);
   if (it == params.end()) return std::nullopt;
   return it->second;
+}
+
+std::optional<double> DeviceUri::number(const std::string& key, const formats::ValidRange& range) const {
+  const auto given = param(key);
+  if (!given) return std::nullopt;
+  const auto value = formats::parse_double(*given);
+  if (!value)
+    throw std::invalid_argument("device '" + text + "': " + key + "=" + *given + " is not a number (valid range " +
+                                range.text() + ")");
+  if (const auto error = formats::range_error(key, *value, range))
+    throw std::invalid_argument("device '" + text + "': " + *error);
+  return value;
+}
+
+std::optional<std::int64_t> DeviceUri::integer(const std::string& key, const formats::ValidRange& range) const {
+  const auto given = param(key);
+  if (!given) return std::nullopt;
+  const auto value = formats::parse_int64(*given);
+  if (!value)
+    throw std::invalid_argument("device '" + text + "': " + key + "=" + *given +
+                                " is not a whole number (valid range " + range.text() + ")");
+  if (const auto error = formats::range_error(key, *value, range))
+    throw std::invalid_argument("device '" + text + "': " + *error);
+  return value;
 }
 
 DeviceUri parse_device_uri(std::string_view text) {

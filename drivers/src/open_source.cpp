@@ -5,6 +5,7 @@
 #include "imud/drivers/replay_source.hpp"
 #include "imud/drivers/serial_source.hpp"
 #include "imud/drivers/sim_source.hpp"
+#include "imud/formats/regular_file.hpp"
 
 #include <stdexcept>
 
@@ -14,6 +15,9 @@ std::vector<std::string> supported_schemes() { return {"sim", "replay", "serial"
 
 std::unique_ptr<Source> open_source(const DeviceUri& uri) {
   if (uri.scheme == "replay") {
+    // A device or a FIFO would be read without end or block the start: a mistake, refused at once.
+    if (const auto what = formats::not_a_regular_file(uri.path))
+      throw std::invalid_argument("device '" + uri.text + "': " + *what + " (replay reads recorded files)");
     if (is_raw_capture(uri.path))
       return std::make_unique<RawCaptureSource>(uri.text, uri.path, parse_replay_options(uri));
     return std::make_unique<ReplaySource>(uri.text, uri.path, parse_replay_options(uri));

@@ -5,11 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include <cerrno>
-#include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <stdexcept>
 #include <thread>
 
@@ -22,13 +18,6 @@ void absent_if_not_finite(std::optional<Eigen::Vector3d>& v) {
   if (v && !v->allFinite()) v.reset();
 }
 
-bool file_ends_with_newline(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw formats::FormatError(path, 0, std::string("cannot open: ") + std::strerror(errno));
-  if (std::fseek(f.get(), -1, SEEK_END) != 0) return true;  // empty file
-  return std::fgetc(f.get()) == '\n';
-}
-
 }  // namespace
 
 ReplayOptions parse_replay_options(const DeviceUri& uri) {
@@ -39,12 +28,7 @@ ReplayOptions parse_replay_options(const DeviceUri& uri) {
         options.speed.reset();
         continue;
       }
-      double speed = 0;
-      const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), speed);
-      if (ec != std::errc{} || end != value.data() + value.size() || !(speed > 0) || !std::isfinite(speed))
-        throw std::invalid_argument("device '" + uri.text + "': speed must be a positive number or 'max', not '" +
-                                    value + "'");
-      options.speed = speed;
+      options.speed = uri.number("speed", kPlaybackSpeedRange);
     } else if (key == "loop") {
       if (value != "0" && value != "1")
         throw std::invalid_argument("device '" + uri.text + "': loop must be 0 or 1, not '" + value + "'");
@@ -65,43 +49,21 @@ ReplaySource::ReplaySource(std::string uri_text, std::string path, ReplayOptions
 ReplaySource::~ReplaySource() = default;
 
 void ReplaySource::open_file() {
-  file_ends_with_newline_ = file_ends_with_newline(path_);
+  // The reader skips a last line without a final newline (the line a crash cut short).
   reader_ = std::make_unique<formats::EurocCsvReader>(path_, formats::CsvReadOptions{.skip_bad_lines = true});
-  lookahead_.reset();
-}
-
-bool ReplaySource::next_from_file(fusion::ImuSample& sample) {
-  if (!lookahead_) {
-    fusion::ImuSample first;
-    if (!reader_->next(first)) return false;
-    lookahead_ = first;
-  }
-  const std::size_t skipped_before = reader_->skipped_lines();
-  fusion::ImuSample following;
-  if (reader_->next(following)) {
-    sample = *lookahead_;
-    lookahead_ = following;
-    return true;
-  }
-  // `lookahead_` came from the last parsed line. When the file has no final newline and that
-  // partial line still parsed (nothing skipped after it), it is the line a crash cut short.
-  const bool cut_line = !file_ends_with_newline_ && reader_->skipped_lines() == skipped_before;
-  sample = *lookahead_;
-  lookahead_.reset();
-  return !cut_line;
 }
 
 ReadStatus ReplaySource::read(fusion::ImuSample& sample, std::chrono::milliseconds timeout) {
   if (finished_) return ReadStatus::end;
   if (!pending_) {
     fusion::ImuSample next;
-    bool have = next_from_file(next);
+    bool have = reader_->next(next);
     if (!have && options_.loop && pass_has_samples_) {
       skipped_total_ += reader_->skipped_lines();
       pass_offset_ns_ += pass_last_t_ns_ - pass_first_t_ns_ + std::max<std::int64_t>(last_dt_ns_, 1);
       pass_has_samples_ = false;
       open_file();
-      have = next_from_file(next);
+      have = reader_->next(next);
     }
     if (!have) {
       skipped_total_ += reader_->skipped_lines();
@@ -133,6 +95,11 @@ ReadStatus ReplaySource::read(fusion::ImuSample& sample, std::chrono::millisecon
       wall_start_ = now;
     }
     const double offset_ns = static_cast<double>(pending_->timestamp_ns - first_t_ns_) / *options_.speed;
+    // Beyond a century the sample is as good as never due; the cast below must not overflow.
+    if (offset_ns > 3e18) {
+      std::this_thread::sleep_for(timeout);
+      return ReadStatus::timeout;
+    }
     const auto due = wall_start_ + std::chrono::nanoseconds(static_cast<std::int64_t>(offset_ns));
     if (due > now) {
       if (due - now > timeout) {

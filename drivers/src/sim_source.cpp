@@ -12,14 +12,6 @@ namespace imud::drivers {
 
 namespace {
 
-double positive_number(const DeviceUri& uri, const std::string& key, const std::string& text) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc{} || end != text.data() + text.size() || !std::isfinite(v) || !(v > 0.0))
-    throw std::invalid_argument("device '" + uri.text + "': " + key + " must be a number > 0, got '" + text + "'");
-  return v;
-}
-
 bool flag(const DeviceUri& uri, const std::string& key, const std::string& text) {
   if (text == "1" || text == "true") return true;
   if (text == "0" || text == "false") return false;
@@ -32,9 +24,9 @@ SimSourceOptions parse_sim_options(const DeviceUri& uri) {
   SimSourceOptions o;
   for (const auto& [key, value] : uri.params) {
     if (key == "speed") {
-      o.speed = value == "max" ? std::nullopt : std::optional<double>(positive_number(uri, key, value));
+      o.speed = value == "max" ? std::nullopt : uri.number(key, kPlaybackSpeedRange);
     } else if (key == "rate") {
-      o.rate_hz = positive_number(uri, key, value);
+      o.rate_hz = uri.number(key, sim::kImuRateRange_Hz);
     } else if (key == "seed") {
       std::uint64_t seed = 0;
       const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), seed);
@@ -44,14 +36,9 @@ SimSourceOptions parse_sim_options(const DeviceUri& uri) {
     } else if (key == "ideal") {
       o.ideal = flag(uri, key, value);
     } else if (key == "duration") {
-      o.duration_s = positive_number(uri, key, value);
+      o.duration_s = uri.number(key, sim::kScenarioDurationRange_s);
     } else if (key == "burst_ms") {
-      int ms = 0;
-      const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), ms);
-      if (ec != std::errc{} || end != value.data() + value.size() || ms < 0 || ms > 1000)
-        throw std::invalid_argument("device '" + uri.text + "': burst_ms must be an integer 0..1000, got '" +
-                                    value + "'");
-      o.burst = std::chrono::milliseconds(ms);
+      o.burst = std::chrono::milliseconds(*uri.integer(key, formats::closed(0, 1000)));
     } else {
       throw std::invalid_argument("device '" + uri.text + "': unknown parameter '" + key +
                                   "' (known: speed, rate, seed, ideal, duration, burst_ms)");

@@ -119,7 +119,8 @@ TEST(ReplayOptions, ParsesSpeedAndLoop) {
   EXPECT_FALSE(o.speed);
   EXPECT_TRUE(o.loop);
   EXPECT_EQ(parse_replay_options(parse_device_uri("replay:a.csv?speed=2.5")).speed, 2.5);
-  for (const char* bad : {"replay:a?speed=0", "replay:a?speed=fast", "replay:a?loop=yes", "replay:a?rate=5"})
+  for (const char* bad : {"replay:a?speed=0", "replay:a?speed=fast", "replay:a?loop=yes", "replay:a?rate=5",
+                          "replay:a?speed=1e-300", "replay:a?speed=1e300", "replay:a?speed=inf", "replay:a?speed=nan"})
     EXPECT_THROW(parse_replay_options(parse_device_uri(bad)), std::invalid_argument) << bad;
 }
 

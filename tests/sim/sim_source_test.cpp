@@ -103,10 +103,14 @@ TEST(SimSource, BadUris) {
   EXPECT_THAT([] { make_sim_source(parse_device_uri("sim:at-rest?rat=100")); },
               testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("unknown parameter 'rat'")));
   EXPECT_THAT([] { make_sim_source(parse_device_uri("sim:at-rest?rate=-5")); },
-              testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("rate must be a number > 0")));
+              testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("rate = -5 is outside its valid range [0.01, 1e+05]")));
+  EXPECT_THAT([] { make_sim_source(parse_device_uri("sim:at-rest?rate=1e-300")); },
+              testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("rate = 1e-300 is outside")));
+  EXPECT_THAT([] { make_sim_source(parse_device_uri("sim:at-rest?speed=1e-300")); },
+              testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("speed = 1e-300 is outside")));
   EXPECT_THAT(
       [] { make_sim_source(parse_device_uri("sim:at-rest?burst_ms=2.5")); },
-      testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("burst_ms must be an integer")));
+      testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("burst_ms=2.5 is not a whole number (valid range [0, 1000])")));
   EXPECT_THROW(make_sim_source(parse_device_uri("sim:/nonexistent/file.toml")), imud::sim::ScenarioError);
 }
 

@@ -42,16 +42,12 @@ class ReplaySource final : public Source {
   std::size_t skipped_lines() const { return skipped_total_; }
 
  private:
-  /// Next sample of the file in order, one-ahead so an unterminated last line can be dropped.
-  bool next_from_file(fusion::ImuSample& sample);
   void open_file();
 
   std::string uri_;
   std::string path_;
   ReplayOptions options_;
   std::unique_ptr<formats::EurocCsvReader> reader_;
-  bool file_ends_with_newline_ = true;
-  std::optional<fusion::ImuSample> lookahead_;
   std::size_t skipped_total_ = 0;
 
   // Pacing: sample time t is due at wall_start_ + (t − first_t_) / speed.
