@@ -8,5 +8,5 @@ add_library(imud_sim
 )
 add_library(imud::sim ALIAS imud_sim)
 target_include_directories(imud_sim PUBLIC include)
-target_link_libraries(imud_sim PUBLIC imud::fusion PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(imud_sim PUBLIC imud::fusion imud::formats PRIVATE tomlplusplus::tomlplusplus)
 imud_target_defaults(imud_sim)

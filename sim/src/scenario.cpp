@@ -3,11 +3,13 @@
 
 #include "imud/sim/scenario.hpp"
 
+#include "imud/formats/regular_file.hpp"
+#include "imud/formats/valid_range.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <toml++/toml.h>
 
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -15,6 +17,31 @@
 namespace imud::sim {
 
 namespace {
+
+using formats::above;
+using formats::closed;
+
+// Physical bounds (README, "Limits"): from a gram-sized sensor board to a car, and motions an IMU can
+// measure. Outside them the integrator overflows or the IMU saturates on every sample (no attitude).
+constexpr formats::ValidRange kMassRange_kg = closed(1e-4, 1e4);
+constexpr formats::ValidRange kInertiaRange_kg_m2 = closed(1e-10, 1e4);  // a 0.1 g chip (1e-10) to a car
+constexpr formats::ValidRange kForceRange_N = closed(0, 1e6);
+constexpr formats::ValidRange kTorqueRange_N_m = closed(0, 1e6);
+// What the forces and torques may do to the body: 1000 g, and 1e4 rad/s² (0 to 1000 rad/s in 0.1 s).
+constexpr formats::ValidRange kAccelRange_m_s2 = closed(0, 1e4);
+constexpr formats::ValidRange kAngularAccelRange_rad_s2 = closed(0, 1e4);
+constexpr formats::ValidRange kSpeedRange_m_s = closed(0, 1e4);
+constexpr formats::ValidRange kAngularRateRange_rad_s = closed(0, 1e3);
+constexpr formats::ValidRange kPositionRange_m = closed(0, 1e7);
+constexpr formats::ValidRange kGravityRange_m_s2 = closed(0, 1e3);
+constexpr formats::ValidRange kFieldRange_uT = closed(0, 1e4);
+constexpr formats::ValidRange kSpringRange = closed(0, 1e6);      // N·m/rad and N·m·s/rad
+constexpr formats::ValidRange kFrequencyRange_Hz = closed(0, 1e4);
+constexpr formats::ValidRange kStepRange_s = closed(1e-9, 1);
+constexpr formats::ValidRange kJitterRange_s = closed(0, 1);
+// Sensor errors and ranges in the sensor's unit (rad/s, m/s², µT; per √Hz for densities).
+constexpr formats::ValidRange kSensorErrorRange = closed(0, 1e3);
+constexpr formats::ValidRange kSensorRange = above(0, 1e6);
 
 std::string format_number(double v) {
   std::ostringstream out;
@@ -79,13 +106,31 @@ class KeyReader {
     return number_at(key, *n);
   }
 
-  /// Checks `v > 0` (strict) or `v >= 0`.
-  std::optional<double> number_min(std::string_view key, double min, bool strict) {
+  [[noreturn]] void fail_range(const std::string& range_error, const toml::node* at) const {
+    std::string msg = source_ + ": " + range_error;
+    if (at && at->source().begin.line > 0) msg += " (line " + std::to_string(at->source().begin.line) + ")";
+    throw ScenarioError(msg);
+  }
+
+  /// `value` (read from `key`, or derived from it) must lie in `range`.
+  void check(std::string_view key, double value, const formats::ValidRange& range, const toml::node* at) const {
+    if (const auto error = formats::range_error(path(key), value, range)) fail_range(*error, at);
+  }
+
+  std::optional<double> number_in(std::string_view key, const formats::ValidRange& range) {
     const toml::node* n = get(key);
     if (!n) return std::nullopt;
     const double v = number_at(key, *n);
-    if (strict ? !(v > min) : !(v >= min))
-      fail(key, std::string("must be ") + (strict ? "> " : ">= ") + format_number(min) + ", got " + format_number(v), n);
+    check(key, v, range, n);
+    return v;
+  }
+
+  /// A vector whose length lies in `range` (the message names the length: "|key|").
+  std::optional<Vec3> vec3_in(std::string_view key, const formats::ValidRange& range) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    const Vec3 v = vec3_at(key, *n);
+    if (const auto error = formats::range_error("|" + path(key) + "|", v.norm(), range)) fail_range(*error, n);
     return v;
   }
 
@@ -162,7 +207,7 @@ class KeyReader {
   }
 
   std::int64_t seconds_to_ns(std::string_view key, double s, const toml::node* n) const {
-    if (std::abs(s) > 1e9) fail(key, "must be within ±1e9 s, got " + format_number(s), n);
+    check(key, s, formats::closed(-kScenarioDurationRange_s.max, kScenarioDurationRange_s.max), n);
     return static_cast<std::int64_t>(std::llround(s * 1e9));
   }
 
@@ -226,6 +271,8 @@ void read_inertia(KeyReader& body, Scenario& sc) {
   const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
   const Vec3 m = eig.eigenvalues();  // ascending
   if (!(m(0) > 0.0)) body.fail("inertia", "must be positive definite", &n);
+  body.check("inertia (smallest principal moment, kg m^2)", m(0), kInertiaRange_kg_m2, &n);
+  body.check("inertia (largest principal moment, kg m^2)", m(2), kInertiaRange_kg_m2, &n);
   // A real mass distribution has I_max <= I_a + I_b (equality for a flat plate).
   if (m(2) > (m(0) + m(1)) * (1.0 + 1e-9))
     body.fail("inertia", "is not a physical inertia: the largest principal moment " + format_number(m(2)) +
@@ -238,9 +285,10 @@ void read_body(KeyReader body, Scenario& sc) {
   const toml::node& mass_node = body.require("mass");
   const double mass = body.number_at("mass", mass_node);
   if (!(mass > 0.0)) body.fail("mass", "must be > 0, got " + format_number(mass), &mass_node);
+  body.check("mass", mass, kMassRange_kg, &mass_node);
   sc.mass_kg = mass;
   read_inertia(body, sc);
-  if (auto v = body.vec3("position")) sc.position_world_m = *v;
+  if (auto v = body.vec3_in("position", kPositionRange_m)) sc.position_world_m = *v;
   if (const toml::node* n = body.get("orientation")) {
     const auto wxyz = body.numbers_at("orientation", *n, 4);
     const Quat q(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
@@ -249,8 +297,8 @@ void read_body(KeyReader body, Scenario& sc) {
                 "must be a unit quaternion [w, x, y, z] (norm within 1e-3 of 1), got norm " + format_number(q.norm()), n);
     sc.q_world_body = q.normalized();
   }
-  if (auto v = body.vec3("velocity")) sc.velocity_world_m_s = *v;
-  if (auto v = body.vec3("angular_velocity")) sc.omega_world_rad_s = *v;
+  if (auto v = body.vec3_in("velocity", kSpeedRange_m_s)) sc.velocity_world_m_s = *v;
+  if (auto v = body.vec3_in("angular_velocity", kAngularRateRange_rad_s)) sc.omega_world_rad_s = *v;
   if (auto b = body.boolean("pivot")) sc.pivot = *b;
   if (sc.pivot && sc.velocity_world_m_s.norm() > 0.0)
     body.fail("velocity", "must be zero (or absent) when body.pivot = true");
@@ -260,8 +308,11 @@ void read_body(KeyReader body, Scenario& sc) {
 void read_forces(std::vector<KeyReader> tables, Scenario& sc) {
   for (auto& t : tables) {
     ForceSpec f;
-    f.force_world_N = t.vec3_at("vector", t.require("vector"));
-    f.point_world_m = t.vec3("point");
+    const toml::node& vector = t.require("vector");
+    f.force_world_N = t.vec3_at("vector", vector);
+    t.check("|vector| (N)", f.force_world_N.norm(), kForceRange_N, &vector);
+    t.check("|vector| / body.mass (m/s^2)", f.force_world_N.norm() / sc.mass_kg, kAccelRange_m_s2, &vector);
+    f.point_world_m = t.vec3_in("point", kPositionRange_m);
     if (auto s = t.time_ns("start")) f.start_ns = *s;
     if (auto d = t.duration("duration", false)) f.duration_ns = *d;
     t.finish();
@@ -272,12 +323,18 @@ void read_forces(std::vector<KeyReader> tables, Scenario& sc) {
 void read_torques(std::vector<KeyReader> tables, Scenario& sc) {
   for (auto& t : tables) {
     TorqueSpec tq;
-    tq.torque_N_m = t.vec3_at("vector", t.require("vector"));
+    const toml::node& vector = t.require("vector");
+    tq.torque_N_m = t.vec3_at("vector", vector);
+    t.check("|vector| (N m)", tq.torque_N_m.norm(), kTorqueRange_N_m, &vector);
+    // The largest angular acceleration it can give: about the axis of the smallest moment.
+    const double smallest_moment = Eigen::SelfAdjointEigenSolver<Mat3>(sc.inertia_body_kg_m2).eigenvalues()(0);
+    t.check("|vector| / smallest moment of body.inertia (rad/s^2)", tq.torque_N_m.norm() / smallest_moment,
+            kAngularAccelRange_rad_s2, &vector);
     if (auto frame = t.string("frame")) {
       if (*frame == "body") tq.body_frame = true;
       else if (*frame != "world") t.fail("frame", "must be \"world\" or \"body\", got \"" + *frame + "\"");
     }
-    if (auto f = t.number_min("frequency", 0.0, false)) tq.frequency_hz = *f;
+    if (auto f = t.number_in("frequency", kFrequencyRange_Hz)) tq.frequency_hz = *f;
     if (auto p = t.number("phase")) tq.phase_rad = *p * std::numbers::pi / 180.0;
     if (auto s = t.time_ns("start")) tq.start_ns = *s;
     if (auto d = t.duration("duration", false)) tq.duration_ns = *d;
@@ -287,9 +344,9 @@ void read_torques(std::vector<KeyReader> tables, Scenario& sc) {
 }
 
 void read_sensor(KeyReader t, SensorErrorParams& p) {
-  if (auto v = t.number_min("noise_density", 0.0, false)) p.noise_density = *v;
-  if (auto v = t.number_min("bias_random_walk", 0.0, false)) p.bias_random_walk = *v;
-  if (auto v = t.vec3("bias")) p.bias = *v;
+  if (auto v = t.number_in("noise_density", kSensorErrorRange)) p.noise_density = *v;
+  if (auto v = t.number_in("bias_random_walk", kSensorErrorRange)) p.bias_random_walk = *v;
+  if (auto v = t.vec3_in("bias", kSensorErrorRange)) p.bias = *v;
   if (auto v = t.vec3("scale_factor")) p.scale_factor = *v;
   if (const toml::node* n = t.get("misalignment")) {
     p.misalignment = t.mat3_at("misalignment", *n);
@@ -299,29 +356,30 @@ void read_sensor(KeyReader t, SensorErrorParams& p) {
   if (const toml::node* n = t.get("range")) {
     if (n->is_array()) p.range = t.vec3_at("range", *n);
     else p.range = Vec3::Constant(t.number_at("range", *n));
-    if (!(p.range.minCoeff() > 0.0)) t.fail("range", "must be > 0", n);
+    t.check("range (smallest)", p.range.minCoeff(), kSensorRange, n);
+    t.check("range (largest)", p.range.maxCoeff(), kSensorRange, n);
   }
-  if (auto v = t.number_min("resolution", 0.0, false)) p.resolution = *v;
+  if (auto v = t.number_in("resolution", kSensorErrorRange)) p.resolution = *v;
   t.finish();
 }
 
 void read_imu(KeyReader imu, Scenario& sc) {
   ImuParams& p = sc.imu;
-  if (auto v = imu.number_min("rate", 0.0, true)) p.rate_hz = *v;
+  if (auto v = imu.number_in("rate", kImuRateRange_Hz)) p.rate_hz = *v;
   if (const toml::node* n = imu.get("seed")) {
     const auto* i = n->as_integer();
     if (!i || i->get() < 0) imu.fail("seed", "must be an integer >= 0", n);
     p.seed = static_cast<std::uint64_t>(i->get());
   }
   if (auto b = imu.boolean("ideal")) p.ideal = *b;
-  if (auto v = imu.number_min("timestamp_jitter", 0.0, false)) p.timestamp_jitter_s = *v;
+  if (auto v = imu.number_in("timestamp_jitter", kJitterRange_s)) p.timestamp_jitter_s = *v;
   if (auto b = imu.boolean("magnetometer")) p.with_mag = *b;
   if (const toml::node* n = imu.get("interval_mean_points")) {
     const auto* i = n->as_integer();
     if (!i || i->get() < 0 || i->get() > 1000) imu.fail("interval_mean_points", "must be an integer in 0..1000", n);
     p.interval_mean_points = static_cast<int>(i->get());
   }
-  if (auto v = imu.vec3("magnetic_field")) p.magnetic_field_world_uT = *v;
+  if (auto v = imu.vec3_in("magnetic_field", kFieldRange_uT)) p.magnetic_field_world_uT = *v;
   if (auto t = imu.subtable("gyro")) read_sensor(std::move(*t), p.gyro);
   if (auto t = imu.subtable("accel")) read_sensor(std::move(*t), p.accel);
   if (auto t = imu.subtable("mag")) read_sensor(std::move(*t), p.mag);
@@ -345,15 +403,15 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source) {
   if (!body) top.fail("body", "missing (required): a scenario needs a [body] with mass and inertia");
   read_body(std::move(*body), sc);
   if (auto world = top.subtable("world")) {
-    if (auto g = world->vec3("gravity")) sc.gravity_world_m_s2 = *g;
+    if (auto g = world->vec3_in("gravity", kGravityRange_m_s2)) sc.gravity_world_m_s2 = *g;
     world->finish();
   }
   read_forces(top.table_array("force"), sc);
   read_torques(top.table_array("torque"), sc);
   if (auto spring = top.subtable("spring")) {
     SpringSpec s;
-    if (auto v = spring->number_min("stiffness", 0.0, false)) s.stiffness_N_m_rad = *v;
-    if (auto v = spring->number_min("damping", 0.0, false)) s.damping_N_m_s_rad = *v;
+    if (auto v = spring->number_in("stiffness", kSpringRange)) s.stiffness_N_m_rad = *v;
+    if (auto v = spring->number_in("damping", kSpringRange)) s.damping_N_m_s_rad = *v;
     spring->finish();
     sc.spring = s;
   }
@@ -366,7 +424,7 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source) {
     }
     if (const toml::node* n = integ->get("step")) {
       const double h = integ->number_at("step", *n);
-      if (!(h > 0.0)) integ->fail("step", "must be > 0 s, got " + format_number(h), n);
+      integ->check("step", h, kStepRange_s, n);
       sc.step_ns = integ->seconds_to_ns("step", h, n);
       if (sc.step_ns < 1) integ->fail("step", "must be at least 1 ns", n);
     }
@@ -382,11 +440,13 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& source) {
 }
 
 Scenario load_scenario_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scenario(text.str(), path);
+  std::string text;
+  try {
+    text = formats::read_regular_file(path);  // not a device or a FIFO, read without end
+  } catch (const std::exception& e) {
+    throw ScenarioError(std::string(e.what()) + " (a scenario file)");
+  }
+  return parse_scenario(text, path);
 }
 
 }  // namespace imud::sim

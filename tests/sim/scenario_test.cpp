@@ -184,12 +184,29 @@ TEST(Scenario, InertiaMustBePhysical) {
               StartsWith("quiz.toml: body.inertia: a 3x3 inertia must be symmetric"));
 }
 
+TEST(Scenario, PhysicallyAbsurdValuesAreRefusedWithTheKey) {
+  EXPECT_THAT(error_of("[body]\nmass = 1\ninertia = [1e-300, 1e-300, 1e-300]\n"),
+              StartsWith("quiz.toml: body.inertia (smallest principal moment, kg m^2) = 1e-300 is outside its valid "
+                         "range [1e-10, 10000]"));
+  EXPECT_THAT(error_of("[body]\nmass = 1e-9\ninertia = [1, 1, 1]\n"),
+              StartsWith("quiz.toml: body.mass = 1e-09 is outside its valid range [1e-04, 10000]"));
+  EXPECT_THAT(error_of(kBody + "[[force]]\nvector = [1e300, 0, 0]\n"),
+              StartsWith("quiz.toml: force[0].|vector| (N) = 1e+300 is outside its valid range [0, 1e+06]"));
+  // 1e5 N on 1 kg: within the force bound, but 1e5 m/s² (10 000 g) is not a motion an IMU measures.
+  EXPECT_THAT(error_of(kBody + "[[force]]\nvector = [0, 1e5, 0]\n"),
+              StartsWith("quiz.toml: force[0].|vector| / body.mass (m/s^2) = 1e+05 is outside its valid range"));
+  EXPECT_THAT(error_of(kBody + "angular_velocity = [0, 0, 2000]\n"),
+              StartsWith("quiz.toml: |body.angular_velocity| = 2000 is outside its valid range [0, 1000]"));
+  EXPECT_THAT(error_of(kBody + "[imu]\nrate = 1e9\n"),
+              StartsWith("quiz.toml: imu.rate = 1e+09 is outside its valid range [0.01, 1e+05]"));
+}
+
 TEST(Scenario, OtherValueChecks) {
   EXPECT_THAT(error_of(kBody + "[integrator]\nmethod = \"euler\"\n"),
               StartsWith("quiz.toml: integrator.method: must be \"explicit-euler\""));
-  EXPECT_THAT(error_of(kBody + "[integrator]\nstep = 0\n"), StartsWith("quiz.toml: integrator.step: must be > 0 s"));
+  EXPECT_THAT(error_of(kBody + "[integrator]\nstep = 0\n"), StartsWith("quiz.toml: integrator.step = 0 is outside its valid range [1e-09, 1]"));
   EXPECT_THAT(error_of(kBody + "[run]\nduration = -1\n"), StartsWith("quiz.toml: run.duration: must be > 0 s"));
-  EXPECT_THAT(error_of(kBody + "[imu]\nrate = 0\n"), StartsWith("quiz.toml: imu.rate: must be > 0, got 0"));
+  EXPECT_THAT(error_of(kBody + "[imu]\nrate = 0\n"), StartsWith("quiz.toml: imu.rate = 0 is outside its valid range [0.01, 1e+05]"));
   EXPECT_THAT(error_of(kBody + "[imu]\nseed = -3\n"), StartsWith("quiz.toml: imu.seed: must be an integer >= 0"));
   EXPECT_THAT(error_of(kBody + "[[force]]\nvector = [1, 0, 0]\nstart = -1\n"),
               StartsWith("quiz.toml: force[0].start: must be >= 0 s"));

@@ -4,6 +4,7 @@
 
 #include "imud/sim/imu_model.hpp"
 #include "imud/sim/integrators.hpp"
+#include "imud/formats/valid_range.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -72,6 +73,11 @@ struct Scenario {
 
 /// A scenario that cannot be used: what() is "SOURCE: KEY: what is wrong" or, for TOML syntax,
 /// "SOURCE:LINE:COLUMN: what is wrong".
+/// Valid ranges shared with imuctl sim's options (--rate, --duration) and sim: URIs; the others are in
+/// scenario.cpp. A rate's period and a duration must be whole nanoseconds well inside int64.
+inline constexpr formats::ValidRange kImuRateRange_Hz = formats::closed(0.01, 1e5);
+inline constexpr formats::ValidRange kScenarioDurationRange_s = formats::closed(1e-6, 1e9);
+
 class ScenarioError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
