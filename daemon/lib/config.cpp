@@ -1,17 +1,22 @@
 #include "config.hpp"
 
+#include "imud/formats/regular_file.hpp"
+#include "setting_ranges.hpp"
+
+#include "imud/formats/valid_range.hpp"
+
 #include <toml++/toml.h>
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
-#include <sstream>
 
 namespace imud::daemon {
 
 namespace {
+
+using namespace ranges;  // setting_ranges.hpp
 
 class Reader {
  public:
@@ -41,20 +46,31 @@ class Reader {
     fail(node.source(), key, "expected a string");
   }
 
-  double number(const toml::node& node, const std::string& key, double min, bool min_inclusive = true) const {
+  [[noreturn]] void fail(const toml::source_region& where, const std::string& range_error) const {
+    std::string at = path_;
+    if (where.begin.line) at += ":" + std::to_string(where.begin.line) + ":" + std::to_string(where.begin.column);
+    throw ConfigError(at + ": " + range_error);
+  }
+
+  /// A number in `range` (the ranges are listed in PROTOCOL.md and the README's Limits).
+  double number(const toml::node& node, const std::string& key, const formats::ValidRange& range) const {
     const auto v = node.value<double>();
-    if (!v || !(node.is_floating_point() || node.is_integer()) || !std::isfinite(*v))
-      fail(node.source(), key, "expected a number");
-    if (min_inclusive ? *v < min : *v <= min)
-      fail(node.source(), key, "must be " + std::string(min_inclusive ? ">= " : "> ") + std::to_string(min));
+    if (!v || !(node.is_floating_point() || node.is_integer()) || std::isnan(*v))
+      fail(node.source(), key, "expected a number in " + range.text());
+    if (const auto error = formats::range_error(key, *v, range)) fail(node.source(), *error);
     return *v;
+  }
+
+  /// A number >= min (or > min), with no upper bound.
+  double number(const toml::node& node, const std::string& key, double min, bool min_inclusive = true) const {
+    return number(node, key, formats::ValidRange{min, std::numeric_limits<double>::max(), !min_inclusive});
   }
 
   std::int64_t integer(const toml::node& node, const std::string& key, std::int64_t min, std::int64_t max) const {
     const auto* i = node.as_integer();
-    if (!i) fail(node.source(), key, "expected an integer");
-    if (i->get() < min || i->get() > max)
-      fail(node.source(), key, "must be in " + std::to_string(min) + ".." + std::to_string(max));
+    const auto range = formats::closed(static_cast<double>(min), static_cast<double>(max));
+    if (!i) fail(node.source(), key, "expected an integer in " + range.text());
+    if (const auto error = formats::range_error(key, i->get(), range)) fail(node.source(), *error);
     return i->get();
   }
 
@@ -80,16 +96,16 @@ class Reader {
                       "startup_s", "startup_gain_factor"});
     for (const auto& [k, n] : t) {
       const std::string key = p + std::string(k.str());
-      if (k == "accel_gain_per_s") c.accel_gain_per_s = number(n, key, 0);
-      if (k == "mag_gain_per_s") c.mag_gain_per_s = number(n, key, 0);
-      if (k == "integral_gain_per_s2") c.integral_gain_per_s2 = number(n, key, 0);
-      if (k == "integral_limit_rad_s") c.integral_limit_rad_s = number(n, key, 0);
-      if (k == "accel_rejection_m_s2") c.accel_rejection_m_s2 = number(n, key, 0);
-      if (k == "mag_norm_tolerance_uT") c.mag_norm_tolerance_uT = number(n, key, 0);
-      if (k == "mag_dip_tolerance_rad") c.mag_dip_tolerance_rad = number(n, key, 0);
-      if (k == "mag_reacquire_s") c.mag_reacquire_s = number(n, key, 0);
-      if (k == "startup_s") c.startup_s = number(n, key, 0);
-      if (k == "startup_gain_factor") c.startup_gain_factor = number(n, key, 1);
+      if (k == "accel_gain_per_s") c.accel_gain_per_s = number(n, key, kGainPerS);
+      if (k == "mag_gain_per_s") c.mag_gain_per_s = number(n, key, kGainPerS);
+      if (k == "integral_gain_per_s2") c.integral_gain_per_s2 = number(n, key, kIntegralGainPerS2);
+      if (k == "integral_limit_rad_s") c.integral_limit_rad_s = number(n, key, kRate_rad_s);
+      if (k == "accel_rejection_m_s2") c.accel_rejection_m_s2 = number(n, key, kAccel_m_s2);
+      if (k == "mag_norm_tolerance_uT") c.mag_norm_tolerance_uT = number(n, key, kField_uT);
+      if (k == "mag_dip_tolerance_rad") c.mag_dip_tolerance_rad = number(n, key, kAngle_rad);
+      if (k == "mag_reacquire_s") c.mag_reacquire_s = number(n, key, kDuration_s);
+      if (k == "startup_s") c.startup_s = number(n, key, kDuration_s);
+      if (k == "startup_gain_factor") c.startup_gain_factor = number(n, key, kStartupGainFactor);
     }
   }
 
@@ -130,16 +146,16 @@ class Reader {
         const auto* a = n.as_array();
         if (!a || a->size() != 4) fail(n.source(), key, "expected [w, x, y, z]");
         fusion::QuatWxyz wxyz{};
-        for (std::size_t i = 0; i < 4; ++i) wxyz[i] = number(*a->get(i), key, -1e9);
+        for (std::size_t i = 0; i < 4; ++i) wxyz[i] = number(*a->get(i), key, closed(-1e9, 1e9));
         const fusion::Quat q = fusion::quat_from_wxyz(wxyz);
         if (!(q.norm() > 1e-9)) fail(n.source(), key, "quaternion has zero norm");
         tc.initial_q_world_body = q.normalized();
       }
       if (k == "gap_threshold_s") tc.gap_threshold_s = number(n, key, 0, false);
-      if (k == "startup_s") tc.startup_s = number(n, key, 0);
-      if (k == "gyro_range_rad_s") tc.gyro_range_rad_s = number(n, key, 0, false);
-      if (k == "accel_range_m_s2") tc.accel_range_m_s2 = number(n, key, 0, false);
-      if (k == "mag_range_uT") tc.mag_range_uT = number(n, key, 0, false);
+      if (k == "startup_s") tc.startup_s = number(n, key, kDuration_s);
+      if (k == "gyro_range_rad_s") tc.gyro_range_rad_s = number(n, key, kSensorRange_rad_s);
+      if (k == "accel_range_m_s2") tc.accel_range_m_s2 = number(n, key, kSensorRange_m_s2);
+      if (k == "mag_range_uT") tc.mag_range_uT = number(n, key, kSensorRange_uT);
       if (k == "complementary") complementary(table(n, key), key + ".", tc.complementary);
       if (k == "rest") {
         const auto& r = table(n, key);
@@ -147,22 +163,22 @@ class Reader {
                                   "filter_tau_s"});
         for (const auto& [rk, rn] : r) {
           const std::string rkey = key + "." + std::string(rk.str());
-          if (rk == "gyro_threshold_rad_s") tc.rest.gyro_threshold_rad_s = number(rn, rkey, 0, false);
-          if (rk == "accel_threshold_m_s2") tc.rest.accel_threshold_m_s2 = number(rn, rkey, 0, false);
-          if (rk == "max_bias_rad_s") tc.rest.max_bias_rad_s = number(rn, rkey, 0, false);
-          if (rk == "min_duration_s") tc.rest.min_duration_s = number(rn, rkey, 0);
-          if (rk == "filter_tau_s") tc.rest.filter_tau_s = number(rn, rkey, 0, false);
+          if (rk == "gyro_threshold_rad_s") tc.rest.gyro_threshold_rad_s = number(rn, rkey, kRestGyro_rad_s);
+          if (rk == "accel_threshold_m_s2") tc.rest.accel_threshold_m_s2 = number(rn, rkey, kRestAccel_m_s2);
+          if (rk == "max_bias_rad_s") tc.rest.max_bias_rad_s = number(rn, rkey, kRestGyro_rad_s);
+          if (rk == "min_duration_s") tc.rest.min_duration_s = number(rn, rkey, kDuration_s);
+          if (rk == "filter_tau_s") tc.rest.filter_tau_s = number(rn, rkey, kTimeConstant_s);
         }
       }
       if (k == "gyro_bias") {
         const auto& b = table(n, key);
         check_keys(b, key + ".", {"tau_s"});
-        if (const auto* tau = b.get("tau_s")) tc.gyro_bias.tau_s = number(*tau, key + ".tau_s", 0, false);
+        if (const auto* tau = b.get("tau_s")) tc.gyro_bias.tau_s = number(*tau, key + ".tau_s", kBiasTau_s);
       }
     }
     // After the loop: the rule depends on the filter, which may come later in the table.
     if (const auto* n = t.get("latency_s"))
-      if (const auto error = fusion::set_latency(tc, number(*n, p + "latency_s", -std::numeric_limits<double>::max())))
+      if (const auto error = fusion::set_latency(tc, number(*n, p + "latency_s", closed(-1e9, 1e9))))
         fail(n->source(), p + "latency_s", *error);
     tc.complementary.integrator = tc.integrator;
     return d;
@@ -197,14 +213,14 @@ class Reader {
       if (k == "hostname") m.hostname = string(n, key);
       if (k == "client_id") m.client_id = string(n, key);
       if (k == "qos") m.qos = static_cast<int>(integer(n, key, 0, 2));
-      if (k == "rate_hz") m.att_rate_hz = number(n, key, 0);
+      if (k == "rate_hz") m.att_rate_hz = number(n, key, kMessageRate_Hz);
       if (k == "imu") m.imu = boolean(n, key);
-      if (k == "imu_rate_hz") m.imu_rate_hz = number(n, key, 0);
+      if (k == "imu_rate_hz") m.imu_rate_hz = number(n, key, kMessageRate_Hz);
       if (k == "timing") m.timing = boolean(n, key);
       if (k == "queue_limit") m.queue_limit = static_cast<std::size_t>(integer(n, key, 1, 1 << 20));
       if (k == "keepalive_s") m.keepalive_s = static_cast<int>(integer(n, key, 5, 65535));
-      if (k == "retry_initial_s") m.retry_initial_s = number(n, key, 0, false);
-      if (k == "retry_max_s") m.retry_max_s = number(n, key, 0, false);
+      if (k == "retry_initial_s") m.retry_initial_s = number(n, key, kRetryDelay_s);
+      if (k == "retry_max_s") m.retry_max_s = number(n, key, kRetryDelay_s);
       if (k == "username") m.username = string(n, key);
       if (k == "password") m.password = string(n, key);
       if (k == "ca_file") m.ca_file = string(n, key);
@@ -247,7 +263,12 @@ class Reader {
       if (k == "record") {
         const auto& r = table(n, key);
         check_keys(r, "record.", {"dir"});
-        if (const auto* dir = r.get("dir")) c.record_dir = string(*dir, "record.dir");
+        if (const auto* dir = r.get("dir")) {
+          c.record_dir = string(*dir, "record.dir");
+          // Not "the working directory" by accident: a service's is "/" or wherever it was started.
+          if (c.record_dir->empty())
+            fail(dir->source(), "record.dir", "is empty; give the directory to record into (\".\" for the working directory)");
+        }
       }
       if (k == "clients") {
         const auto& cl = table(n, key);
@@ -300,11 +321,13 @@ DaemonConfig parse_config(std::string_view text, const std::string& path) {
 }
 
 DaemonConfig load_config_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot read the config file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_config(text.str(), path);
+  std::string text;
+  try {
+    text = formats::read_regular_file(path);  // not a device or a FIFO, read without end
+  } catch (const std::exception& e) {
+    throw ConfigError(std::string(e.what()) + " (the config file)");
+  }
+  return parse_config(text, path);
 }
 
 std::vector<std::string> device_paths(const std::vector<DeviceConfig>& devices) {

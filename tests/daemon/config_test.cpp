@@ -76,12 +76,35 @@ TEST(Config, SemanticErrorsNameFileLineAndKey) {
   EXPECT_NE(error_of("[[device]]\nname = \"a\"\n").find("device[0].uri: missing"), std::string::npos);
   EXPECT_NE(error_of("[[device]]\nuri = \"sim:x\"\nfliter = \"gyro\"\n").find("imud.toml:3:1: device[0].fliter: unknown key"),
             std::string::npos);
-  EXPECT_NE(error_of("[clients]\nqueue_limit = 0\n").find("imud.toml:2:15: clients.queue_limit: must be in"),
+  EXPECT_NE(error_of("[clients]\nqueue_limit = 0\n")
+                .find("imud.toml:2:15: clients.queue_limit = 0 is outside its valid range [1, 16777216]"),
             std::string::npos);
   EXPECT_NE(error_of("log_level = \"loud\"\n").find("imud.toml:1:13: log_level"), std::string::npos);
   EXPECT_NE(error_of("[[device]]\nuri = \"sim:x\"\n[device.complementary]\naccel_gain_per_s = -1\n")
-                .find("imud.toml:4:20: device[0].complementary.accel_gain_per_s: must be >= 0"),
+                .find("imud.toml:4:20: device[0].complementary.accel_gain_per_s = -1 is outside its valid range [0, 1000]"),
             std::string::npos);
+}
+
+TEST(Config, NumbersOutsideTheirRangeNameKeyValueAndRange) {
+  EXPECT_EQ(error_of("[[device]]\nuri = \"sim:x\"\nstartup_s = 1e300\n"),
+            "imud.toml:3:13: device[0].startup_s = 1e+300 is outside its valid range [0, 3600]");
+  EXPECT_EQ(error_of("[[device]]\nuri = \"sim:x\"\ngyro_range_rad_s = 0\n"),
+            "imud.toml:3:20: device[0].gyro_range_rad_s = 0 is outside its valid range (0, 1000]");
+  EXPECT_EQ(error_of("[[device]]\nuri = \"sim:x\"\n[device.gyro_bias]\ntau_s = inf\n"),
+            "imud.toml:4:9: device[0].gyro_bias.tau_s = inf is outside its valid range [0.001, 86400]");
+  EXPECT_EQ(error_of("[mqtt]\nrate_hz = 1e12\n"), "imud.toml:2:11: mqtt.rate_hz = 1e+12 is outside its valid range [0, 10000]");
+  EXPECT_EQ(error_of("[[device]]\nuri = \"sim:x\"\n[device.complementary]\nmag_dip_tolerance_rad = nan\n"),
+            "imud.toml:4:25: device[0].complementary.mag_dip_tolerance_rad: expected a number in [0, 3.141592653589793]");
+  // The edges are valid.
+  const DaemonConfig c = parse_config("[[device]]\nuri = \"sim:x\"\nstartup_s = 3600\n[device.complementary]\n"
+                                      "accel_gain_per_s = 1000\nstartup_gain_factor = 1\n", "imud.toml");
+  EXPECT_EQ(c.devices[0].tracker.startup_s, 3600.0);
+}
+
+TEST(Config, EmptyRecordDirectoryIsRefused) {
+  EXPECT_EQ(error_of("[record]\ndir = \"\"\n"),
+            "imud.toml:2:7: record.dir: is empty; give the directory to record into (\".\" for the working directory)");
+  EXPECT_EQ(parse_config("[record]\ndir = \".\"\n", "imud.toml").record_dir, ".");
 }
 
 TEST(Config, ClientLimitsAreReadAndChecked) {
@@ -92,8 +115,8 @@ TEST(Config, ClientLimitsAreReadAndChecked) {
   EXPECT_EQ(c.server.max_bad_requests, 2);
   ASSERT_TRUE(c.http);
   EXPECT_EQ(c.http->max_browsers, 5u);
-  EXPECT_NE(error_of("[clients]\nmax = 0\n").find("imud.toml:2:7: clients.max: must be in 1.."), std::string::npos);
-  EXPECT_NE(error_of("[clients]\nmax_request_bytes = 8\n").find("clients.max_request_bytes: must be in 64.."),
+  EXPECT_NE(error_of("[clients]\nmax = 0\n").find("imud.toml:2:7: clients.max = 0 is outside its valid range [1, 65536]"), std::string::npos);
+  EXPECT_NE(error_of("[clients]\nmax_request_bytes = 8\n").find("clients.max_request_bytes = 8 is outside its valid range [64, 1048576]"),
             std::string::npos);
   EXPECT_NE(error_of("[http]\nmax_browsers = \"many\"\n").find("http.max_browsers: expected an integer"),
             std::string::npos);
