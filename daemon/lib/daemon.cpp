@@ -23,6 +23,26 @@ namespace {
 
 constexpr auto kFlushInterval = std::chrono::milliseconds(500);
 
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF,
+                                 SIGXCPU, SIGPOLL};
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    case SIGQUIT: return "SIGQUIT";
+    case SIGUSR1: return "SIGUSR1";
+    case SIGUSR2: return "SIGUSR2";
+    case SIGALRM: return "SIGALRM";
+    case SIGVTALRM: return "SIGVTALRM";
+    case SIGPROF: return "SIGPROF";
+    case SIGXCPU: return "SIGXCPU";
+    case SIGPOLL: return "SIGPOLL";
+    default: return "signal";
+  }
+}
+
 std::shared_ptr<spdlog::logger> daemon_log() {
   static auto l = spdlog::get("daemon") ? spdlog::get("daemon") : spdlog::default_logger();
   return l;
@@ -60,6 +80,15 @@ DaemonConfig with_hid_auto_expanded(const DaemonConfig& given) {
 }  // namespace
 
 int run_daemon(const DaemonConfig& given) {
+  asio::io_context io(1);
+  // Every signal whose default action ends the process (SIGKILL and the crash signals aside) stops
+  // imud the same way, so the recordings are flushed and closed whatever stops it; one that comes
+  // before the loop runs waits in the signal set.
+  asio::signal_set signals(io);
+  for (const int sig : kStopSignals) signals.add(sig);
+  std::signal(SIGPIPE, SIG_IGN);
+  // A file grown past RLIMIT_FSIZE: the write fails with EFBIG and the recorder says so.
+  std::signal(SIGXFSZ, SIG_IGN);
   DaemonConfig config;
   try {
     config = with_hid_auto_expanded(given);
@@ -100,7 +129,6 @@ int run_daemon(const DaemonConfig& given) {
     return 1;
   }
 
-  asio::io_context io(1);
   std::unique_ptr<Server> server;
   try {
     server = std::make_unique<Server>(io, config.server, infos);
@@ -194,11 +222,9 @@ int run_daemon(const DaemonConfig& given) {
   asio::steady_timer flush_timer(io);
   if (!recorders.empty()) schedule_flush(flush_timer, recorders);
 
-  asio::signal_set signals(io, SIGINT, SIGTERM);
-  std::signal(SIGPIPE, SIG_IGN);
   signals.async_wait([&](std::error_code ec, int signal_number) {
     if (ec) return;
-    daemon_log()->info("{}: shutting down", signal_number == SIGINT ? "SIGINT" : "SIGTERM");
+    daemon_log()->info("{}: shutting down", signal_name(signal_number));
     for (auto& r : runners) r->stop();
     for (auto& r : recorders) r->close();
     flush_timer.cancel();
