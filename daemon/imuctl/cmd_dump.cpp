@@ -1,6 +1,7 @@
 // imuctl dump [HOST:PORT]: the daemon's JSON stream on stdout, one object per line, for scripts.
 
 #include "commands.hpp"
+#include "option_range.hpp"
 #include "stop_signal.hpp"
 
 #include "listen_address.hpp"
@@ -66,7 +67,8 @@ void add_dump_command(CLI::App& app) {
   auto options = std::make_shared<DumpOptions>();
   auto* cmd = app.add_subcommand("dump", "print the daemon's JSON stream, one object per line");
   cmd->add_option("address", options->address, "imud's HOST:PORT")->capture_default_str();
-  cmd->add_option("--rate", options->rate_hz, "at most this many reports per second per device (0: all)");
+  cmd->add_option("--rate", options->rate_hz, "at most this many reports per second per device (0: all)")
+      ->check(imud::imuctl::in_range(imud::daemon::ranges::kMessageRate_Hz));
   cmd->add_flag("--imu", options->imu, "also the raw measurements (class IMU)");
   cmd->add_flag("--timing", options->timing, "add imud_t_in_ns (for latency measurements)");
   cmd->add_option("--frame", options->frame, "world frame of the angles")->check(CLI::IsMember({"ENU", "NED"}));

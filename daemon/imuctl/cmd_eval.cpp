@@ -1,5 +1,6 @@
 // imuctl eval: BROAD's error metrics of an estimated trajectory against a reference.
 #include "commands.hpp"
+#include "option_range.hpp"
 
 #include "imud/formats/format_error.hpp"
 #include "imud/formats/line_reader.hpp"
@@ -55,9 +56,17 @@ std::vector<fusion::StampedOrientation> to_stamped(const std::vector<formats::Tu
   return out;
 }
 
+/// A TUM file; a last line cut short by a full disk is skipped with a warning.
+std::vector<formats::TumPose> read_tum(const std::string& path) {
+  std::size_t cut_line = 0;
+  auto poses = formats::read_tum_file(path, &cut_line);
+  if (cut_line != 0) spdlog::warn("{}:{}: last line cut short (no final newline), skipped", path, cut_line);
+  return poses;
+}
+
 int run_eval(const EvalOptions& o) {
-  const auto estimate = to_stamped(formats::read_tum_file(o.estimate));
-  const auto truth = to_stamped(formats::read_tum_file(o.truth));
+  const auto estimate = to_stamped(read_tum(o.estimate));
+  const auto truth = to_stamped(read_tum(o.truth));
   std::vector<fusion::TimeRange> ranges;
   if (!o.movement.empty()) ranges = read_ranges(o.movement);
   const auto tolerance_ns = static_cast<std::int64_t>(std::llround(o.tolerance_ms * 1e6));
@@ -90,7 +99,9 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--movement", opts->movement,
                   "CSV of inclusive 'start_ns,end_ns' ranges to score (default: all rows)");
   cmd->add_option("--tolerance-ms", opts->tolerance_ms,
-                  "largest time difference for a match [ms]")->capture_default_str();
+                  "largest time difference for a match [ms]")
+      ->check(in_range(formats::closed(0, 1e6)))
+      ->capture_default_str();
   cmd->callback([opts] {
     try {
       exit_code() = run_eval(*opts);

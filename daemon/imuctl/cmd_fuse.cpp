@@ -1,6 +1,7 @@
 // imuctl fuse: runs the tracker (the same code the daemon uses) over an IMU CSV file and writes one
 // estimate per accepted sample as a TUM trajectory, with the input's timestamps.
 #include "commands.hpp"
+#include "option_range.hpp"
 
 #include "imud/formats/euroc_csv.hpp"
 #include "imud/formats/format_error.hpp"
@@ -117,6 +118,8 @@ int run_fuse(const FuseOptions& o) {
     writer.write(formats::TumPose{estimate->timestamp_ns, Eigen::Vector3d::Zero(), estimate->q_world_body});
     ++written;
   }
+  if (reader.cut_last_line() != 0)
+    logger()->warn("{}:{}: last line cut short (no final newline), skipped", o.input, reader.cut_last_line());
   if (!writer.flush()) throw formats::FormatError(o.output, 0, "write failed");
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -173,13 +176,18 @@ void add_fuse_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--skip-bad-lines", opts->skip_bad_lines, "skip and count malformed lines instead of failing");
   cmd->add_flag("--ignore-mag", opts->ignore_mag, "do not use the magnetometer columns (6D)");
-  cmd->add_option("--accel-gain", opts->accel_gain, "complementary: gravity gain [1/s]");
-  cmd->add_option("--mag-gain", opts->mag_gain, "complementary: heading gain [1/s]");
-  cmd->add_option("--integral-gain", opts->integral_gain, "complementary: integral gain [1/s^2]");
+  cmd->add_option("--accel-gain", opts->accel_gain, "complementary: gravity gain [1/s]")
+      ->check(in_range(daemon::ranges::kGainPerS));
+  cmd->add_option("--mag-gain", opts->mag_gain, "complementary: heading gain [1/s]")
+      ->check(in_range(daemon::ranges::kGainPerS));
+  cmd->add_option("--integral-gain", opts->integral_gain, "complementary: integral gain [1/s^2]")
+      ->check(in_range(daemon::ranges::kIntegralGainPerS2));
   cmd->add_option("--accel-rejection", opts->accel_rejection,
-                  "complementary: reject |‖a‖ − g| above this [m/s^2]; 0: never reject");
+                  "complementary: reject |‖a‖ − g| above this [m/s^2]; 0: never reject")
+      ->check(in_range(daemon::ranges::kAccel_m_s2));
   cmd->add_option("--accel-lowpass", opts->accel_lowpass,
-                  "complementary: world-frame accelerometer low-pass [s]; 0: off");
+                  "complementary: world-frame accelerometer low-pass [s]; 0: off")
+      ->check(in_range(daemon::ranges::kDuration_s));
   cmd->add_option("--latency", opts->latency_s,
                   "layered: the sensor's readings lag the motion by this much [s]; the published "
                   "orientation is predicted ahead by it with the current rate; 0: off")

@@ -3,6 +3,8 @@
 
 #include "commands.hpp"
 
+#include "imud/formats/regular_file.hpp"
+
 #include "imud/drivers/hid/descriptor_text.hpp"
 #include "imud/drivers/hid/hid_recording.hpp"
 #include "imud/drivers/hid/hidapi_device.hpp"
@@ -68,9 +70,7 @@ std::vector<std::uint8_t> load_descriptor(const std::string& what) {
     if (bytes.empty()) throw std::runtime_error(what + ": " + problem);
     return bytes;
   }
-  std::ifstream in(what, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open " + what);
-  const std::string content{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string content = formats::read_regular_file(what);  // not a device or a FIFO, read without end
   if (content.starts_with("# imud hid recording")) {
     auto rec = hid::parse_hid_recording(content, what);
     if (rec.device.report_descriptor.empty()) throw std::runtime_error(what + ": the recording has no descriptor line");

@@ -2,6 +2,7 @@
 // the body's true pose at every integrator step (t = 0 included) and the simulated IMU samples.
 
 #include "commands.hpp"
+#include "option_range.hpp"
 #include "cmd_sim_pty.hpp"
 
 #include "imud/formats/euroc_csv.hpp"
@@ -54,7 +55,6 @@ int run_sim(const SimOptions& o) {
     return imud::imuctl::run_sim_pty({o.scenario, o.pty_protocol, o.link_path, o.duration_s, o.seed, o.rate_hz, o.ideal});
   imud::sim::Scenario scenario = imud::sim::load_scenario(o.scenario);
   if (o.duration_s) {
-    if (!(*o.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
     scenario.duration_ns = static_cast<std::int64_t>(std::llround(*o.duration_s * 1e9));
   }
   if (!scenario.duration_ns)
@@ -103,9 +103,11 @@ void imud::imuctl::add_sim_command(CLI::App& app) {
   cmd->add_option("scenario", options->scenario, "Built-in scenario name or scenario .toml file");
   cmd->add_option("--truth", options->truth_path, "Write the true pose at every integrator step as a TUM file");
   cmd->add_option("--imu", options->imu_path, "Write the simulated IMU samples as EuRoC-style CSV (with magnetometer)");
-  cmd->add_option("--duration", options->duration_s, "Run this many seconds (required for scenarios that run forever)");
+  cmd->add_option("--duration", options->duration_s, "Run this many seconds (required for scenarios that run forever)")
+      ->check(imud::imuctl::in_range(imud::sim::kScenarioDurationRange_s));
   cmd->add_option("--seed", options->seed, "Override the IMU noise seed");
-  cmd->add_option("--rate", options->rate_hz, "Override the IMU sample rate, Hz");
+  cmd->add_option("--rate", options->rate_hz, "Override the IMU sample rate, Hz")
+      ->check(imud::imuctl::in_range(imud::sim::kImuRateRange_Hz));
   cmd->add_flag("--ideal", options->ideal, "Noise-free IMU measurements");
   cmd->add_flag("--list", options->list, "List the built-in scenarios");
   cmd->add_option("--pty", options->pty_protocol,

@@ -2,6 +2,7 @@
 // cursor moves, so it works over ssh); reconnects when the daemon goes away.
 
 #include "commands.hpp"
+#include "option_range.hpp"
 #include "stop_signal.hpp"
 
 #include "listen_address.hpp"
@@ -161,7 +162,9 @@ void add_watch_command(CLI::App& app) {
   auto options = std::make_shared<WatchOptions>();
   auto* cmd = app.add_subcommand("watch", "live terminal view of a running imud");
   cmd->add_option("address", options->address, "imud's HOST:PORT")->capture_default_str();
-  cmd->add_option("--rate", options->rate_hz, "updates per second asked from the daemon")->capture_default_str();
+  cmd->add_option("--rate", options->rate_hz, "updates per second asked from the daemon")
+      ->check(imud::imuctl::in_range(imud::daemon::ranges::kMessageRate_Hz))
+      ->capture_default_str();
   cmd->add_option("--frame", options->frame, "world frame of the angles")->check(CLI::IsMember({"ENU", "NED"}));
   cmd->callback([options] { exit_code() = run_watch(*options); });
 }
