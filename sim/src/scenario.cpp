@@ -130,7 +130,7 @@ class KeyReader {
     const toml::node* n = get(key);
     if (!n) return std::nullopt;
     const Vec3 v = vec3_at(key, *n);
-    if (const auto error = formats::range_error("|" + path(key) + "|", v.norm(), range)) fail_range(*error, n);
+    if (const auto error = formats::range_error("|" + path(key) + "|", v.stableNorm(), range)) fail_range(*error, n);
     return v;
   }
 
@@ -310,8 +310,8 @@ void read_forces(std::vector<KeyReader> tables, Scenario& sc) {
     ForceSpec f;
     const toml::node& vector = t.require("vector");
     f.force_world_N = t.vec3_at("vector", vector);
-    t.check("|vector| (N)", f.force_world_N.norm(), kForceRange_N, &vector);
-    t.check("|vector| / body.mass (m/s^2)", f.force_world_N.norm() / sc.mass_kg, kAccelRange_m_s2, &vector);
+    t.check("|vector| (N)", f.force_world_N.stableNorm(), kForceRange_N, &vector);
+    t.check("|vector| / body.mass (m/s^2)", f.force_world_N.stableNorm() / sc.mass_kg, kAccelRange_m_s2, &vector);
     f.point_world_m = t.vec3_in("point", kPositionRange_m);
     if (auto s = t.time_ns("start")) f.start_ns = *s;
     if (auto d = t.duration("duration", false)) f.duration_ns = *d;
@@ -325,10 +325,10 @@ void read_torques(std::vector<KeyReader> tables, Scenario& sc) {
     TorqueSpec tq;
     const toml::node& vector = t.require("vector");
     tq.torque_N_m = t.vec3_at("vector", vector);
-    t.check("|vector| (N m)", tq.torque_N_m.norm(), kTorqueRange_N_m, &vector);
+    t.check("|vector| (N m)", tq.torque_N_m.stableNorm(), kTorqueRange_N_m, &vector);
     // The largest angular acceleration it can give: about the axis of the smallest moment.
     const double smallest_moment = Eigen::SelfAdjointEigenSolver<Mat3>(sc.inertia_body_kg_m2).eigenvalues()(0);
-    t.check("|vector| / smallest moment of body.inertia (rad/s^2)", tq.torque_N_m.norm() / smallest_moment,
+    t.check("|vector| / smallest moment of body.inertia (rad/s^2)", tq.torque_N_m.stableNorm() / smallest_moment,
             kAngularAccelRange_rad_s2, &vector);
     if (auto frame = t.string("frame")) {
       if (*frame == "body") tq.body_frame = true;
