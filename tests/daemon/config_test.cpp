@@ -144,7 +144,13 @@ TEST(Config, MissingFileSaysSo) {
     load_config_file("/nonexistent/imud.toml");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/imud.toml: cannot read the config file");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/imud.toml: cannot open: No such file or directory (the config file)");
+  }
+  try {
+    load_config_file("/dev/zero");  // read without end before
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/zero: is a character device, not a regular file (the config file)");
   }
 }
 
