@@ -6,6 +6,7 @@
 #include "imud/drivers/replay_source.hpp"
 #include "imud/drivers/serial_source.hpp"
 #include "imud/drivers/sim_source.hpp"
+#include "imud/formats/regular_file.hpp"
 #include "imud/drivers/tlog.hpp"
 
 #include <stdexcept>
@@ -16,6 +17,9 @@ std::vector<std::string> supported_schemes() { return {"sim", "replay", "serial"
 
 std::unique_ptr<Source> open_source(const DeviceUri& uri) {
   if (uri.scheme == "replay") {
+    // A device or a FIFO would be read without end or block the start: a mistake, refused at once.
+    if (const auto what = formats::not_a_regular_file(uri.path))
+      throw std::invalid_argument("device '" + uri.text + "': " + *what + " (replay reads recorded files)");
     if (is_tlog(uri.path)) return make_tlog_source(uri);
     if (is_raw_capture(uri.path))
       return std::make_unique<RawCaptureSource>(uri.text, uri.path, parse_replay_options(uri));
