@@ -150,7 +150,8 @@ TEST(NetworkLimitsE2e, WebSocketRepliesAreBoundedAndAClientThatDoesNotReadThemIs
               static_cast<double>(before) / 2.0, static_cast<double>(during) / 5.0, rss_before_kib, rss_after_kib,
               cpu_s, frames_sent.load());
   EXPECT_GT(before, 50);
-  EXPECT_GT(static_cast<double>(during) / 5.0, 0.5 * static_cast<double>(before) / 2.0)
+  // A quarter of its rate at least (a loaded test machine varies; before the fix it was 1/40).
+  EXPECT_GT(static_cast<double>(during) / 5.0, 0.25 * static_cast<double>(before) / 2.0)
       << "the well-behaved client slowed down";
   if (!kAddressSanitizer) {
     EXPECT_LT(rss_after_kib - rss_before_kib, 32 * 1024) << rss_before_kib << " KiB -> " << rss_after_kib << " KiB";

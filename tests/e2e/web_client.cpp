@@ -102,7 +102,7 @@ int WebSocketClient::handshake_status(std::chrono::milliseconds timeout) {
 }
 
 bool WebSocketClient::send_text(const std::string& text, std::chrono::milliseconds timeout) {
-  static std::mt19937 rng(1);
+  thread_local std::mt19937 rng(1);  // the tests send from several threads
   std::string frame;
   frame += static_cast<char>(0x81);
   const std::size_t n = text.size();
