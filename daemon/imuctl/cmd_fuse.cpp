@@ -2,6 +2,9 @@
 // estimate per accepted sample as a TUM trajectory, with the input's timestamps.
 #include "commands.hpp"
 
+#include "imud/drivers/open_source.hpp"
+#include "imud/drivers/raw_capture.hpp"
+#include "imud/drivers/tlog.hpp"
 #include "imud/formats/euroc_csv.hpp"
 #include "imud/formats/format_error.hpp"
 #include "imud/formats/number_text.hpp"
@@ -102,7 +105,21 @@ int run_fuse(const FuseOptions& o) {
 
   const auto t0 = std::chrono::steady_clock::now();
   fusion::Tracker tracker(config);
-  formats::EurocCsvReader reader(o.input, formats::CsvReadOptions{o.skip_bad_lines});
+  // A MAVLink telemetry log or an imud raw capture is decoded as `replay:` decodes it; anything
+  // else is an IMU CSV file.
+  std::unique_ptr<drivers::Source> capture;
+  if (drivers::is_tlog(o.input) || drivers::is_raw_capture(o.input))
+    capture = drivers::open_source(drivers::parse_device_uri("replay:" + o.input + "?speed=max"));
+  std::unique_ptr<formats::EurocCsvReader> csv;
+  if (!capture) csv = std::make_unique<formats::EurocCsvReader>(o.input, formats::CsvReadOptions{o.skip_bad_lines});
+  auto next = [&](fusion::ImuSample& s) {
+    if (csv) return csv->next(s);
+    while (true) {
+      const auto status = capture->read(s, std::chrono::milliseconds(100));
+      if (status == drivers::ReadStatus::sample) return true;
+      if (status == drivers::ReadStatus::end) return false;
+    }
+  };
   // Nine decimals instead of the shortest form: a fuse is mostly text in and out, and the error
   // (<= ~1e-9 rad) is far below any metric's resolution.
   formats::TumWriter writer(o.output, "imuctl fuse " + o.input + " --filter " + o.filter +
@@ -110,7 +127,7 @@ int run_fuse(const FuseOptions& o) {
                             formats::TumPrecision::nine_decimals);
   fusion::ImuSample sample;
   std::uint64_t written = 0;
-  while (reader.next(sample)) {
+  while (next(sample)) {
     if (o.ignore_mag) sample.mag_uT.reset();
     const auto estimate = tracker.update(sample);
     if (!estimate) continue;
@@ -141,9 +158,9 @@ int run_fuse(const FuseOptions& o) {
               static_cast<unsigned long long>(c.accel_rejected),
               static_cast<unsigned long long>(c.mag_disturbed),
               static_cast<unsigned long long>(c.rest_samples));
-  if (reader.skipped_lines() > 0)
-    std::printf("skipped %zu malformed lines (first: %s)\n", reader.skipped_lines(),
-                reader.first_skip_reason().c_str());
+  if (csv && csv->skipped_lines() > 0)
+    std::printf("skipped %zu malformed lines (first: %s)\n", csv->skipped_lines(),
+                csv->first_skip_reason().c_str());
   std::printf("%.3f s, %.0f samples/s\n", seconds,
               seconds > 0 ? static_cast<double>(c.samples_in) / seconds : 0.0);
   return 0;
@@ -158,7 +175,7 @@ void add_fuse_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "fuse", "run the orientation tracker over an IMU CSV file (EuRoC / TUM-VI imu0/data.csv, "
               "optional magnetometer columns in uT) and write a TUM trajectory");
-  cmd->add_option("input", opts->input, "IMU CSV file")->required();
+  cmd->add_option("input", opts->input, "IMU CSV file, MAVLink .tlog or imud raw capture")->required();
   cmd->add_option("--out,-o", opts->output, "output TUM trajectory file")->required();
   cmd->add_option("--filter", opts->filter, "filter: " + filters)
       ->check(CLI::IsMember(fusion::known_filter_names()))

@@ -1,5 +1,7 @@
 #include "device_runner.hpp"
 
+#include "imud/drivers/stream_diagnosis.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -155,6 +157,11 @@ bool DeviceRunner::stream() {
       // the simulator or a packet of a USB IMU becomes one batch.
       fusion::ImuSample sample;
       auto status = source_->read(sample, kReadTimeout);
+      // Bytes but no samples: the source's reason goes into DEVICE objects (and once it has samples, out).
+      if (const auto* why = source_->no_samples(); (why != nullptr) != !info.no_samples.is_null()) {
+        info.no_samples = why ? no_samples_object(*why) : nlohmann::ordered_json();
+        if (announced_up) sinks_.on_device(info);
+      }
       if (source_->connected() != announced_up) {
         if (announced_up) {
           device_log()->warn("{}: device gone; waiting for it to come back", path_);

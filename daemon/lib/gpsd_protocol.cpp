@@ -197,6 +197,7 @@ json device_object(const DeviceInfo& d) {
     j["activated"] = iso8601_utc(*d.activated_unix_ns);
   else
     j["activated"] = 0;
+  if (!d.no_samples.is_null()) j["imud_no_samples"] = d.no_samples;
   return j;
 }
 

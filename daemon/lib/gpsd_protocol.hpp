@@ -82,6 +82,9 @@ struct DeviceInfo {
   std::string path;    // what clients name it by (config name, else the URI)
   std::string driver;  // "sim", "replay", …
   std::optional<std::int64_t> activated_unix_ns;  // nullopt: not active
+  /// `imud_no_samples`: why a byte-stream device gives bytes but no samples (no_samples_object());
+  /// null while it is fine.
+  nlohmann::ordered_json no_samples{};
 };
 
 /// One object per line: compact JSON followed by CR LF. Non-finite numbers must not be in `j`

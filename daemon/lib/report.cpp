@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include "imud/drivers/stream_diagnosis.hpp"
 #include "imud/fusion/euler.hpp"
 
 #include <algorithm>
@@ -269,6 +270,20 @@ void imu_line(std::string& line, const std::string& device, const fusion::ImuSam
   LineOut out(line);
   write_imu(out, device, s, unix_ns, t_in_ns);
   out.finish();
+}
+
+json no_samples_object(const drivers::StreamDiagnosis& d) {
+  json unused = json::object();
+  for (const auto& [kind, n] : d.unused_frames) unused[kind] = n;
+  json j{{"bytes", d.bytes},
+         {"seconds", std::round(d.seconds * 10) / 10},
+         {"bytes_per_s", std::round(d.bytes_per_s)},
+         {"protocol", d.protocol.empty() ? std::string("not detected") : d.protocol},
+         {"valid_frames", d.valid_frames},
+         {"bad_checksums", d.bad_checksums},
+         {"unused", std::move(unused)}};
+  if (!d.hint.empty()) j["hint"] = d.hint;
+  return j;
 }
 
 json poll_object(const std::vector<DeviceInfo>& devices, const std::vector<std::optional<Report>>& latest,

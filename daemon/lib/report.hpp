@@ -23,6 +23,10 @@
 #include <string>
 #include <vector>
 
+namespace imud::drivers {
+struct StreamDiagnosis;
+}
+
 namespace imud::daemon {
 
 /// Everything one accepted (or dropped) sample produces, as the event loop receives it.
@@ -55,6 +59,9 @@ void att_line(std::string& line, const std::string& device, const fusion::Estima
               std::int64_t unix_ns, std::optional<std::int64_t> t_in_ns);
 void imu_line(std::string& line, const std::string& device, const fusion::ImuSample& sample, std::int64_t unix_ns,
               std::optional<std::int64_t> t_in_ns);
+
+/// A device's `imud_no_samples` (PROTOCOL.md): bytes, rate, protocol, frames not used, hint.
+nlohmann::ordered_json no_samples_object(const drivers::StreamDiagnosis& diagnosis);
 
 /// The answer to ?POLL;: the time, how many devices are active, and the latest estimate of each
 /// device the client's policy watches (its frame, its timing key). `latest` runs parallel to `devices`.

@@ -78,6 +78,10 @@ class ChainDecoder final : public SampleDecoder {
         if (smooth_) sample->timestamp_ns = smoother_.smooth_ns(sample->host_receive_ns);
         ready_.push_back(*sample);
         ++counters_.samples;
+      } else if (protocol_ == Protocol::mavlink) {
+        // An IMU message of a stream the assembler does not follow (or without gyro); WitMotion's
+        // frames make no sample until their group is complete, which is normal.
+        tally_unused(describe_(*frame) + ", another IMU stream or no gyro");
       }
     }
   }

@@ -16,8 +16,8 @@ void add_counts(StreamDiagnosis& d, const SampleDecoder& decoder) {
 
 }  // namespace
 
-StreamDiagnosis diagnose_stream(const SampleDecoder* decoder, const ProtocolDetector* detector, std::uint64_t bytes,
-                                double seconds, std::optional<int> baud) {
+StreamDiagnosis diagnose_stream(const SampleDecoder* decoder, const ProtocolDetector* detector,
+                                std::uint64_t bytes, double seconds, std::optional<int> baud) {
   StreamDiagnosis d;
   d.bytes = bytes;
   d.seconds = seconds;
@@ -31,12 +31,14 @@ StreamDiagnosis diagnose_stream(const SampleDecoder* decoder, const ProtocolDete
   }
   const std::string at_baud = baud ? " at " + std::to_string(*baud) + " baud" : "";
   if (d.valid_frames == 0) {
-    d.hint = "no valid frame of " + (d.protocol.empty() ? std::string("any protocol") : d.protocol) + at_baud +
+    d.hint = "no valid frame of " + (d.protocol.empty() ? std::string("any protocol") : d.protocol) +
+             at_baud +
              ": if the device is one imud speaks, its baud rate probably differs (WitMotion: 9600 or 115200, "
              "MAVLink: 57600 or 115200, x-IMU3 over USB: any)";
   } else if (!d.unused_frames.empty()) {
-    d.hint = "the device sends frames imud recognises but none with IMU data: enable its IMU messages "
-             "(MAVLink: HIGHRES_IMU, SCALED_IMU*, RAW_IMU; WitMotion: acceleration and angular velocity output)";
+    d.hint =
+        "the device sends frames imud recognises but none with IMU data: enable its IMU messages "
+        "(MAVLink: HIGHRES_IMU, SCALED_IMU*, RAW_IMU; WitMotion: acceleration and angular velocity output)";
   }
   return d;
 }
@@ -47,7 +49,8 @@ std::string StreamDiagnosis::summary() const {
                 static_cast<unsigned long long>(bytes), seconds, bytes_per_s);
   std::string s = head;
   s += protocol.empty() ? "; protocol not detected" : "; protocol " + protocol;
-  s += "; " + std::to_string(valid_frames) + " valid frames, " + std::to_string(bad_checksums) + " bad checksums";
+  s += "; " + std::to_string(valid_frames) + " valid frames, " + std::to_string(bad_checksums) +
+       " bad checksums";
   if (!unused_frames.empty()) {
     s += "; not used:";
     bool first = true;

@@ -41,8 +41,10 @@ bool read_tlog_record(std::FILE* file, std::vector<std::uint8_t>& frame, std::in
   const long record_start = std::ftell(file);
   std::uint8_t head[8 + mavlink::kHeaderSize];
   auto give_up = [&](std::size_t got) {
-    if (record_start >= 0 && std::fseek(file, record_start, SEEK_SET) == 0) trailing_bytes += rest_of_file(file);
-    else trailing_bytes += got;
+    if (record_start >= 0 && std::fseek(file, record_start, SEEK_SET) == 0)
+      trailing_bytes += rest_of_file(file);
+    else
+      trailing_bytes += got;
     return false;
   };
   const std::size_t got = std::fread(head, 1, 8 + 2, file);  // time, start byte, length

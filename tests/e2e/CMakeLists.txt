@@ -7,6 +7,8 @@ imud_add_test_suite(imud_e2e_tests
   lifecycle_e2e_test.cpp
   imuctl_e2e_test.cpp
   serial_e2e_test.cpp
+  golden_e2e_test.cpp
+  serial_input_e2e_test.cpp
   hostile_clients_e2e_test.cpp
   device_faults_e2e_test.cpp
   file_faults_e2e_test.cpp

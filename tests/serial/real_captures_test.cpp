@@ -33,14 +33,17 @@ using drivers::Protocol;
 constexpr double kG = 9.80665;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-fs::path real(const std::string& name) { return fs::path(IMUD_SOURCE_DIR) / "tests" / "data" / "real" / name; }
+fs::path real(const std::string& name) {
+  return fs::path(IMUD_SOURCE_DIR) / "tests" / "data" / "real" / name;
+}
 
 Bytes read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return Bytes(std::istreambuf_iterator<char>(in), {});
 }
 
-std::vector<fusion::ImuSample> decode_all(Protocol p, const Bytes& bytes, const drivers::ProtocolOptions& o = {}) {
+std::vector<fusion::ImuSample> decode_all(Protocol p, const Bytes& bytes,
+                                          const drivers::ProtocolOptions& o = {}) {
   auto decoder = drivers::make_sample_decoder(p, o);
   decoder->feed(bytes, 0);
   std::vector<fusion::ImuSample> out;
@@ -162,7 +165,8 @@ TEST(RealWitmotionBle, PacketsDecodeToTheWordsTheirSourceExpectsWithTheVendorSca
   const auto mag = std::get<wit::Mag>(wit::decode(packets[5]).value());
   EXPECT_EQ(mag.raw_counts, (std::array<std::int16_t, 3>{300, -234, -368}));
   EXPECT_NEAR(mag.mag_uT->x(), 30.0, 1e-12);
-  EXPECT_NEAR(mag.mag_uT->norm(), std::sqrt(300.0 * 300 + 234 * 234 + 368 * 368) / 10, 1e-9);  // 52 µT: Earth's field
+  EXPECT_NEAR(mag.mag_uT->norm(), std::sqrt(300.0 * 300 + 234 * 234 + 368 * 368) / 10,
+              1e-9);  // 52 µT: Earth's field
   // Register reply 0x51: Q0..Q3 0x361a, 0xfe5a, 0xff60, 0x73fc / 32768.
   const auto q = std::get<wit::Quaternion>(wit::decode(packets[7]).value()).wxyz;
   EXPECT_NEAR(q[0], 13850 / 32768.0, 1e-12);

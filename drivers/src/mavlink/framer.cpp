@@ -46,8 +46,10 @@ std::optional<std::span<const std::uint8_t>> MavlinkFramer::next_frame() {
     const auto frame = bytes.first(total);
     queue_.consume(total);
     ++counters_.frames;
-    if (v2) ++v2_frames_;
-    else ++v1_frames_;
+    if (v2)
+      ++v2_frames_;
+    else
+      ++v1_frames_;
     return frame;
   }
   return std::nullopt;

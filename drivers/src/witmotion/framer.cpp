@@ -28,8 +28,10 @@ std::optional<std::span<const std::uint8_t>> WitmotionFramer::next_frame() {
     if (!size) return std::nullopt;
     if (*size == 0) {
       // The 0x55 may have been data: drop one byte and look again from the next.
-      if (bytes[0] == kStartByte && bytes.size() >= 2 && frame_size(bytes[1]) == kFrameSize) ++counters_.bad_checksums;
-      else ++counters_.skipped_bytes;
+      if (bytes[0] == kStartByte && bytes.size() >= 2 && frame_size(bytes[1]) == kFrameSize)
+        ++counters_.bad_checksums;
+      else
+        ++counters_.skipped_bytes;
       locked_ = false;
       queue_.consume(1);
       continue;

@@ -17,13 +17,13 @@ class ProtocolDetector;
 
 struct StreamDiagnosis {
   std::uint64_t bytes = 0;
-  double seconds = 0;            // over which the bytes came
+  double seconds = 0;  // over which the bytes came
   double bytes_per_s = 0;
-  std::string protocol;          // the protocol in use, or "" while protocol=auto still detects
+  std::string protocol;  // the protocol in use, or "" while protocol=auto still detects
   std::uint64_t valid_frames = 0;
   std::uint64_t bad_checksums = 0;
-  FrameTally unused_frames;      // valid frames that gave no sample, by kind
-  std::string hint;              // what to check, or ""
+  FrameTally unused_frames;  // valid frames that gave no sample, by kind
+  std::string hint;          // what to check, or ""
 
   /// One log line: "no samples from 12000 bytes in 3.0 s (4000 B/s): …".
   std::string summary() const;
@@ -31,8 +31,8 @@ struct StreamDiagnosis {
 
 /// The diagnosis of a stream read through `decoder` (a protocol chosen or detected) or, while
 /// detecting, `detector`. `baud` is the port's speed where there is one (for the hint).
-StreamDiagnosis diagnose_stream(const SampleDecoder* decoder, const ProtocolDetector* detector, std::uint64_t bytes,
-                                double seconds, std::optional<int> baud);
+StreamDiagnosis diagnose_stream(const SampleDecoder* decoder, const ProtocolDetector* detector,
+                                std::uint64_t bytes, double seconds, std::optional<int> baud);
 
 /// Decides when a stream has gone long enough without a sample to say so: bytes for at least
 /// `after_s` (of the stream's own time: host receive times) and no sample since the first byte.
