@@ -223,7 +223,7 @@ TEST(SerialInputE2e, RandomBytesAtFullSpeedGiveNoAttitude) {
   a.stop();
   w.stop();
   const double seconds = 8.0;
-  std::cout << "noise: " << a.written() / seconds / 1e6 << " MB/s (auto), " << w.written() / seconds / 1e6
+  std::cout << "noise: " << static_cast<double>(a.written()) / seconds / 1e6 << " MB/s (auto), " << static_cast<double>(w.written()) / seconds / 1e6
             << " MB/s (witmotion), ATT received: " << att << "\n";
   EXPECT_GT(a.written() + w.written(), 1'000'000U);  // MB of noise, as a fast USB link delivers
   EXPECT_EQ(att, 0) << imud.log();
