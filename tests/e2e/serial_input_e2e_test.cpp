@@ -123,6 +123,17 @@ json devices_of(Client& c) {
   return c.next_of("DEVICES");
 }
 
+/// The first device's imud_no_samples, asked for until it is there (the reader thread logs it, then
+/// hands it to the event loop): null after 5 s without.
+json no_samples_of(Client& c) {
+  for (int i = 0; i < 50; ++i) {
+    const json device = devices_of(c)["devices"][0];
+    if (device.contains("imud_no_samples")) return device["imud_no_samples"];
+    std::this_thread::sleep_for(100ms);
+  }
+  return {};
+}
+
 TEST(SerialInputE2e, HeartbeatsOnlyAreExplainedOnceInTheLogAndInDevices) {
   ScratchDir dir("serial_heartbeats");
   const std::string link = dir.file("ttyFC");
@@ -143,9 +154,8 @@ TEST(SerialInputE2e, HeartbeatsOnlyAreExplainedOnceInTheLogAndInDevices) {
   EXPECT_NE(log.find("none with IMU data"), std::string::npos) << log;
 
   Client c(port);
-  const json device = devices_of(c)["devices"][0];
-  ASSERT_TRUE(device.contains("imud_no_samples")) << device.dump();
-  const json& why = device["imud_no_samples"];
+  const json why = no_samples_of(c);
+  ASSERT_TRUE(why.is_object()) << devices_of(c).dump();
   EXPECT_EQ(why["protocol"], "mavlink");
   EXPECT_GT(why["unused"]["MAVLink 2 HEARTBEAT (0)"].get<int>(), 20);  // ≥ 3 s at 10 Hz
   EXPECT_NEAR(why["bytes_per_s"].get<double>(), 21 * 10.0, 40.0);      // 21-byte frames at 10 Hz
@@ -179,8 +189,8 @@ TEST(SerialInputE2e, WrongBaudGarbageGetsABaudRateHint) {
   ASSERT_TRUE(imud.wait_for_log("no samples from", 15s)) << imud.log();
   EXPECT_NE(imud.log().find("baud rate probably differs"), std::string::npos) << imud.log();
   Client c(port);
-  const json why = devices_of(c)["devices"][0]["imud_no_samples"];
-  ASSERT_TRUE(why.is_object());
+  const json why = no_samples_of(c);
+  ASSERT_TRUE(why.is_object()) << devices_of(c).dump();
   EXPECT_EQ(why["protocol"], "not detected");
   EXPECT_EQ(why["valid_frames"], 0);
   EXPECT_NE(why["hint"].get<std::string>().find("at 9600 baud"), std::string::npos) << why.dump();
