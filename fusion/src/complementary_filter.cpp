@@ -31,6 +31,7 @@ void ComplementaryFilter::initialize(const Quat& q_world_body) {
 
 void ComplementaryFilter::restart_after_gap() {
   state_.time_since_start_s = 0.0;
+  state_.since_mag_s = 0.0;  // the time in the gap was not observed: no reading stands for it
   integrator_.reset();
 }
 
@@ -133,11 +134,23 @@ void ComplementaryFilter::update(const FilterStep& step) {
     status_ |= kStatusAccelRejected;
   }
 
+  // A magnetometer reading stands for the time since the previous one: applied within this gyro
+  // step, its heading correction is scaled by that time over dt (1 when every sample has a
+  // reading), so the heading converges at mag_gain_per_s per second whatever the field's rate. At
+  // most the whole error in one step, however long the field was away.
+  s.since_mag_s += step.dt_s;
   double error_heading = 0.0;
+  double heading_scale = 1.0;
   if (step.mag_uT) {
+    const double mag_interval_s = s.since_mag_s;
+    s.since_mag_s = 0.0;
+    if (step.dt_s > 0.0 && mag_interval_s != step.dt_s) {
+      const double gain_per_s = gain_factor * params_.mag_gain_per_s;
+      heading_scale = (gain_per_s * mag_interval_s > 1.0 ? 1.0 / gain_per_s : mag_interval_s) / step.dt_s;
+    }
     error_heading = heading_error(*step.mag_uT, up_body, R * *step.mag_uT, in_startup);
     if (status_ & kStatusMagDisturbed) {
-      s.mag_rejected_s += step.dt_s;
+      s.mag_rejected_s += mag_interval_s;
       if (params_.mag_reacquire_s && s.mag_rejected_s >= *params_.mag_reacquire_s) {
         s.has_mag_reference = false;  // the next reading becomes the reference
         s.mag_startup_weight = 0.0;
@@ -147,6 +160,8 @@ void ComplementaryFilter::update(const FilterStep& step) {
       s.mag_rejected_s = 0.0;
     }
   }
+
+  error_heading *= heading_scale;  // exact (× 1) when every sample has a reading
 
   Vec3 correction = gain_factor * params_.accel_gain_per_s * error_accel;
   if (error_heading != 0.0)

@@ -214,7 +214,7 @@ void LayeredFilter::update_bias(const Mat3& r6) {
   // the measurement of LP(R) b is minus their correction rate plus LP(R b̂).
   Mat3 h = Eigen::Map<const Mat3>(r_lp.data());
   Vec3 y(-w.tilt_rad.x() / t + rb_lp.x(), -w.tilt_rad.y() / t + rb_lp.y(), 0.0);
-  const bool vertical_measured = params_.heading_bias && w.heading;
+  const bool vertical_measured = params_.heading_bias && w.heading && w.heading_corrections > 0;
   if (vertical_measured) {
     h.row(2) = vertical_row_lp_.transpose();
     y.z() = -w.heading_rad / t + vertical_bias_lp_rad_s_;
@@ -251,11 +251,17 @@ void LayeredFilter::update(const FilterStep& step) {
   else status_ |= kStatusAccelRejected;
   const Quat q6 = q_tilt_ * q_inertial_body_;
   // The heading layer runs once per heading_period_s (its time constant is seconds; the field
-  // readings in between are not needed), with the gain of the whole period.
+  // readings in between are not needed), with the gain of the time since its last run. That time
+  // counts every gyro step, with or without a reading, so a magnetometer slower than the gyro (one
+  // sample in five) corrects with the gain of all the time its reading stands for: τ = mag_tau_s
+  // in seconds at any field rate.
+  heading_elapsed_s_ += dt;
   std::optional<double> heading_rad;
   bool heading_steady = false;
-  if (step.mag_uT) {
-    heading_elapsed_s_ += dt;
+  if (!step.mag_uT) {
+    // Between readings the layer is as steady as its last correction, until the field is silent.
+    heading_steady = last_heading_steady_ && heading_elapsed_s_ < kMagSilence_s;
+  } else {
     if (heading_elapsed_s_ >= params_.heading_period_s || !heading_started_) {
       const double dt_heading = heading_elapsed_s_;
       heading_elapsed_s_ = 0.0;
@@ -279,8 +285,16 @@ void LayeredFilter::update(const FilterStep& step) {
     w.motion = w.motion && !step.at_rest && tilt_rad.has_value();
     w.heading = w.heading && heading_steady;
     if (tilt_rad) w.tilt_rad += *tilt_rad;
-    if (heading_rad) w.heading_rad += *heading_rad;
-    if (w.duration_s >= params_.bias_window_s) {
+    if (heading_rad) {
+      w.heading_rad += *heading_rad;
+      ++w.heading_corrections;
+    }
+    // A window with a steady heading layer but no correction in it yet waits for the next reading
+    // (a field slower than the window): one correction covers the time since the previous one, so
+    // only a window that holds it measures the layer's correction rate. At the default rates a
+    // window holds two or more corrections and never waits.
+    const bool await_heading = w.heading && w.heading_corrections == 0;
+    if (w.duration_s >= params_.bias_window_s && !await_heading) {
       update_bias(q6.toRotationMatrix());
       // Unit products drift from unit length only by rounding; once per window is plenty.
       q_inertial_body_.normalize();

@@ -92,12 +92,21 @@ std::optional<Estimate> Tracker::update(const ImuSample& raw) {
     filter_->initialize(q0);
     initialized_ = true;
     first_timestamp_ns_ = s.timestamp_ns;
+    awaiting_field_ = !config_.initial_q_world_body && !(accel && mag);
+  } else if (awaiting_field_ && accel && mag) {
+    // The first sample had no field (a magnetometer slower than the gyro): the heading was a guess.
+    // The first reading within the start-up time sets it, as it would have on the first sample.
+    awaiting_field_ = false;
+    if (s.timestamp_ns - first_timestamp_ns_ < startup_ns_)
+      filter_->initialize(orientation_from_gravity_and_field(*accel, *mag));
   }
   if (v.gap) {
     status |= kStatusGap;
     rest_.reset();
     filter_->restart_after_gap();
+    last_mag_uT_.reset();  // the device may have turned in the gap
   }
+  if (mag) last_mag_uT_ = *mag;
   if (v.any_saturated) status |= kStatusSaturated;
 
   // Rest detection and bias run on the gyro as measured; a saturated gyro is never rest.
@@ -105,13 +114,15 @@ std::optional<Estimate> Tracker::update(const ImuSample& raw) {
   if (at_rest && !start_rest_done_ && rest_.quiet_since_start()) {
     // The start-up rest: the device has been still since its first sample, so whatever the
     // unknown bias integrated into q until now is spurious. Start over from the initial orientation
-    // (given, or from the averaged gravity and the current field), with the bias of this rest.
+    // (given, or from the averaged gravity and the field), with the bias of this rest. The field is
+    // the last reading, which the device, still since, still sees: a magnetometer slower than the
+    // gyro has none on most samples, and gravity alone would throw the heading away.
     start_rest_done_ = true;
     Quat q0 = filter_->q_world_body();
     if (config_.initial_q_world_body)
       q0 = normalized_or_identity(*config_.initial_q_world_body);
-    else if (rest_.has_accel() && mag)
-      q0 = orientation_from_gravity_and_field(rest_.accel_lowpass_m_s2(), *mag);
+    else if (rest_.has_accel() && last_mag_uT_)
+      q0 = orientation_from_gravity_and_field(rest_.accel_lowpass_m_s2(), *last_mag_uT_);
     else if (rest_.has_accel())
       q0 = orientation_from_gravity(rest_.accel_lowpass_m_s2());
     filter_->initialize(q0);

@@ -10,6 +10,7 @@ imud_add_test_suite(imud_fusion_tests
   tracker_input_test.cpp
   filters_test.cpp
   layered_filter_test.cpp
+  magnetometer_rate_test.cpp
 )
 target_link_libraries(imud_fusion_tests PRIVATE imud::fusion)
 

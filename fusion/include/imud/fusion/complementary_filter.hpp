@@ -16,6 +16,9 @@
 // mag_reacquire_s becomes the new reference (the disturbance is the environment now).
 // Start-up: for startup_s after initialize() or a gap the proportional gains are multiplied by
 // startup_gain_factor and the integral is frozen, so an imperfect initial orientation converges fast.
+// Magnetometer rate: a reading corrects heading for the whole time since the previous reading (not
+// for one gyro step), so the heading time constant is 1 / mag_gain_per_s in seconds whether the
+// field comes with every sample or with one in ten (as x-IMU3 and many MEMS parts send it).
 
 #include "imud/fusion/filter.hpp"
 #include "imud/fusion/integrators.hpp"
@@ -72,6 +75,7 @@ struct ComplementaryState {
   double mag_reference_dip_rad = 0.0;    // angle below the horizontal, positive down (north hemisphere)
   double mag_startup_weight = 0.0;       // samples averaged into the reference so far
   double mag_rejected_s = 0.0;           // how long the field has been rejected in a row
+  double since_mag_s = 0.0;              // time since the last magnetometer reading (or start, gap)
 };
 
 class ComplementaryFilter final : public OrientationFilter {

@@ -15,6 +15,8 @@
 //   of the field from magnetic north (+y, ENU); a first-order filter (τ = mag_tau_s) pulls the
 //   heading angle toward it. Being a rotation about the vertical applied last, it cannot tilt roll or
 //   pitch. Disturbances (norm, dip) switch it off (mag_disturbance.hpp), and the gyro rides them out.
+//   A reading corrects with the gain of the time since the previous correction, so τ holds in
+//   seconds whether the field comes with every gyro sample or with one in ten.
 // - Gyro bias: a Kalman filter (bias_kalman.hpp) fed at rest by the low-passed gyro and in motion by
 //   the layers' own corrections: a residual bias turns I at R b, and that is exactly the rate the
 //   tilt layer (horizontal rows) and, in 9D with an undisturbed field, the heading layer (vertical
@@ -38,6 +40,9 @@ namespace imud::fusion {
 /// The longest sensor latency the layered filter compensates (output_lead_s) [s]: a prediction
 /// with the current rate is good for milliseconds, not for a tenth of a second.
 inline constexpr double kMaxLatency_s = 0.05;
+/// A magnetometer silent this long [s] counts as gone for the bias from the heading layer (its
+/// last reading no longer stands for the time since); any slower field still corrects heading.
+inline constexpr double kMagSilence_s = 1.0;
 
 struct LayeredParams {
   /// Time constant of the accelerometer low-pass in the inertial frame [s]; default 3; range > 0.
@@ -132,6 +137,7 @@ class LayeredFilter final : public OrientationFilter {
     bool motion = true;   // every step had an accelerometer reading and no rest
     bool heading = true;  // every step had a steady heading correction
     bool rest = true;     // every step was at rest
+    int heading_corrections = 0;  // steady heading corrections summed in heading_rad
   };
 
   void update_coefficients(double dt_s);

@@ -7,9 +7,10 @@
 //   → filter (integration and correction, chosen by name).
 // Initial orientation: TrackerConfig::initial_q_world_body when given, else from the first accepted
 // sample's accelerometer (tilt) and magnetometer (heading, magnetic north = +y); identity when that
-// sample has neither. When the device rests from its first sample on, the orientation is set
-// again when rest is declared (from the averaged gravity), since until then the still unknown bias
-// was being integrated. kStatusInitializing is set for the first startup_s seconds (long enough for a
+// sample has neither. When it has no field reading, the first sample with both within startup_s
+// sets the orientation again. When the device rests from its first sample on, the orientation is set
+// again when rest is declared (from the averaged gravity and the last field reading), since until
+// then the still unknown bias was being integrated. kStatusInitializing is set for the first startup_s seconds (long enough for a
 // start-up rest to yield a bias) and while the filter is in its own start-up phase.
 
 #include "imud/fusion/axis_remap.hpp"
@@ -89,6 +90,8 @@ class Tracker {
   bool initialized_ = false;
   bool remap_identity_ = true;
   bool start_rest_done_ = false;  // the start-up rest (if any) has re-anchored the orientation
+  std::optional<Vec3> last_mag_uT_;  // the last usable field reading (body), forgotten at a gap
+  bool awaiting_field_ = false;  // initialized without a field reading: the first one sets heading
   std::int64_t first_timestamp_ns_ = 0;
   std::int64_t startup_ns_ = 0;
 };
