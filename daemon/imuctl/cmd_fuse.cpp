@@ -29,7 +29,7 @@ struct FuseOptions {
   std::string init = "auto";
   std::string integrator = "coning";
   std::string remap = "identity";
-  double gap_threshold_s = 0.1;
+  std::optional<double> gap_threshold_s;  // nullopt: learnt from the stream
   bool skip_bad_lines = false;
   bool ignore_mag = false;
   std::optional<double> accel_gain;
@@ -83,7 +83,12 @@ int run_fuse(const FuseOptions& o) {
     }
     config.initial_q_world_body = *q;
   }
-  config.gap_threshold_s = o.gap_threshold_s;
+  if (o.gap_threshold_s) {
+    if (const auto error = fusion::set_gap_threshold(config, *o.gap_threshold_s)) {
+      logger()->error("--gap-threshold {}", *error);
+      return 2;
+    }
+  }
   if (o.accel_gain) config.complementary.accel_gain_per_s = *o.accel_gain;
   if (o.mag_gain) config.complementary.mag_gain_per_s = *o.mag_gain;
   if (o.integral_gain) config.complementary.integral_gain_per_s2 = *o.integral_gain;
@@ -169,8 +174,9 @@ void add_fuse_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--integrator", opts->integrator, "euler, exponential or coning")->capture_default_str();
   cmd->add_option("--remap", opts->remap, "body axes from sensor axes, e.g. 'x,-z,y'")->capture_default_str();
-  cmd->add_option("--gap-threshold", opts->gap_threshold_s, "longest step integrated [s]")
-      ->capture_default_str();
+  cmd->add_option("--gap-threshold", opts->gap_threshold_s,
+                  "longest step integrated [s], at most 3600; default: five of the stream's own sample "
+                  "intervals, at least 0.1");
   cmd->add_flag("--skip-bad-lines", opts->skip_bad_lines, "skip and count malformed lines instead of failing");
   cmd->add_flag("--ignore-mag", opts->ignore_mag, "do not use the magnetometer columns (6D)");
   cmd->add_option("--accel-gain", opts->accel_gain, "complementary: gravity gain [1/s]");

@@ -135,7 +135,9 @@ class Reader {
         if (!(q.norm() > 1e-9)) fail(n.source(), key, "quaternion has zero norm");
         tc.initial_q_world_body = q.normalized();
       }
-      if (k == "gap_threshold_s") tc.gap_threshold_s = number(n, key, 0, false);
+      if (k == "gap_threshold_s")
+        if (const auto error = fusion::set_gap_threshold(tc, number(n, key, -std::numeric_limits<double>::max())))
+          fail(n.source(), key, *error);
       if (k == "startup_s") tc.startup_s = number(n, key, 0);
       if (k == "gyro_range_rad_s") tc.gyro_range_rad_s = number(n, key, 0, false);
       if (k == "accel_range_m_s2") tc.accel_range_m_s2 = number(n, key, 0, false);

@@ -1,18 +1,62 @@
 #include "imud/fusion/input_guard.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
 
 namespace imud::fusion {
 
 namespace {
+constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
+constexpr std::int64_t kMinGapNs = static_cast<std::int64_t>(kMinGap_s * 1e9);
+constexpr std::int64_t kFirstStepGapNs = static_cast<std::int64_t>(kFirstStepGap_s * 1e9);
+
 bool saturated(const Eigen::Vector3d& v, const std::optional<double>& range) {
   return range && v.cwiseAbs().maxCoeff() >= *range;
 }
 bool implausible(const Eigen::Vector3d& v, double limit) { return v.cwiseAbs().maxCoeff() > limit; }
 }  // namespace
 
-InputGuard::InputGuard(const InputGuardParams& params)
-    : params_(params), gap_threshold_ns_(std::llround(params.gap_threshold_s * 1e9)) {}
+std::optional<std::string> gap_threshold_error(double gap_threshold_s) {
+  if (gap_threshold_s > 0.0 && gap_threshold_s <= kMaxGapThreshold_s) return std::nullopt;
+  std::ostringstream text;
+  text << gap_threshold_s << " is outside (0, " << kMaxGapThreshold_s << "] s";
+  return text.str();
+}
+
+void NominalInterval::add_step(std::int64_t step_ns) {
+  steps_ns_[next_] = step_ns;
+  next_ = (next_ + 1) % kWindow;
+  if (count_ < kWindow) ++count_;
+  // While the window fills, every step (the threshold is needed from the second sample on); then
+  // once per window: the nominal rate of a stream changes rarely, if ever.
+  if (count_ < kWindow || ++since_median_ >= kWindow) {
+    since_median_ = 0;
+    std::int64_t sorted[kWindow];
+    std::copy(steps_ns_, steps_ns_ + count_, sorted);
+    std::nth_element(sorted, sorted + count_ / 2, sorted + count_);
+    median_ns_ = sorted[count_ / 2];
+  }
+}
+
+InputGuard::InputGuard(const InputGuardParams& params) : params_(params) {
+  if (params.gap_threshold_s) {
+    if (const auto error = gap_threshold_error(*params.gap_threshold_s))
+      throw std::invalid_argument("gap_threshold_s: " + *error);
+    fixed_gap_threshold_ns_ = std::llround(*params.gap_threshold_s * 1e9);  // ≤ 3.6e12: no overflow
+  }
+}
+
+std::int64_t InputGuard::gap_threshold_ns() const {
+  if (fixed_gap_threshold_ns_) return *fixed_gap_threshold_ns_;
+  const auto nominal_ns = nominal_.interval_ns();
+  if (!nominal_ns) return kFirstStepGapNs;
+  // Saturating: a stream whose steps are already absurd (a clock in the far future) has no gaps.
+  const std::int64_t intervals_ns = *nominal_ns > kInt64Max / kGapIntervals ? kInt64Max : *nominal_ns * kGapIntervals;
+  return std::max(kMinGapNs, intervals_ns);
+}
 
 GuardVerdict InputGuard::check(const ImuSample& s, TrackerCounters& counters) {
   GuardVerdict v;
@@ -33,13 +77,15 @@ GuardVerdict InputGuard::check(const ImuSample& s, TrackerCounters& counters) {
       ++counters.dropped_backward_time;
       return v;
     }
-    const std::int64_t step_ns = s.timestamp_ns - *last_timestamp_ns_;
-    if (step_ns > gap_threshold_ns_) {
+    std::int64_t step_ns = 0;
+    if (__builtin_sub_overflow(s.timestamp_ns, *last_timestamp_ns_, &step_ns)) step_ns = kInt64Max;
+    if (step_ns > gap_threshold_ns()) {
       v.gap = true;
       ++counters.gaps;
     } else {
       v.dt_s = static_cast<double>(step_ns) * 1e-9;
     }
+    nominal_.add_step(step_ns);
   } else {
     v.first = true;
   }

@@ -22,6 +22,12 @@ std::optional<std::string> set_latency(TrackerConfig& config, double latency_s) 
   return std::nullopt;
 }
 
+std::optional<std::string> set_gap_threshold(TrackerConfig& config, double gap_threshold_s) {
+  if (auto error = gap_threshold_error(gap_threshold_s)) return error;
+  config.gap_threshold_s = gap_threshold_s;
+  return std::nullopt;
+}
+
 std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config) {
   if (config.filter == "gyro") return std::make_unique<GyroFilter>(config.integrator);
   if (config.filter == "complementary") {
@@ -39,8 +45,7 @@ std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config) {
 
 namespace {
 InputGuardParams guard_params(const TrackerConfig& c) {
-  if (!(c.gap_threshold_s > 0.0)) throw std::invalid_argument("gap threshold must be positive");
-  InputGuardParams p;
+  InputGuardParams p;  // the guard checks the gap threshold's range
   p.gap_threshold_s = c.gap_threshold_s;
   p.gyro_range_rad_s = c.gyro_range_rad_s;
   p.accel_range_m_s2 = c.accel_range_m_s2;

@@ -45,7 +45,7 @@ uri = "sim:default"
   EXPECT_EQ(c.devices[0].tracker.filter, "gyro");
   EXPECT_EQ(c.devices[0].tracker.integrator, fusion::IntegratorKind::exponential);
   EXPECT_EQ(c.devices[0].tracker.axis_remap.text(), "x,-z,y");
-  EXPECT_DOUBLE_EQ(c.devices[0].tracker.gap_threshold_s, 0.2);
+  EXPECT_DOUBLE_EQ(c.devices[0].tracker.gap_threshold_s.value_or(0.0), 0.2);
   EXPECT_DOUBLE_EQ(c.devices[0].tracker.complementary.accel_gain_per_s, 1.5);
   EXPECT_EQ(c.devices[0].tracker.complementary.integral_gain_per_s2, 0.01);
   EXPECT_DOUBLE_EQ(c.devices[0].tracker.rest.min_duration_s, 0.5);

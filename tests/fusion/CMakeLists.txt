@@ -18,5 +18,6 @@ target_link_libraries(imud_fusion_tests PRIVATE imud::fusion)
 imud_add_test_suite(imud_fusion_sim_tests
   filters_sim_test.cpp
   layered_sim_test.cpp
+  low_rate_stream_test.cpp
 )
 target_link_libraries(imud_fusion_sim_tests PRIVATE imud::fusion imud::sim)

@@ -46,8 +46,9 @@ struct TrackerConfig {
   AxisRemap axis_remap;
   /// Given initial orientation; nullopt: from the first accelerometer (and magnetometer) reading.
   std::optional<Quat> initial_q_world_body;
-  /// A step longer than this is a gap and is not integrated [s]; default 0.1; range > 0.
-  double gap_threshold_s = 0.1;
+  /// A step longer than this is a gap and is not integrated [s]; range (0, kMaxGapThreshold_s].
+  /// nullopt (default): learnt from the stream's own sample interval (input_guard.hpp).
+  std::optional<double> gap_threshold_s;
   /// Sensor ranges for saturation (see input_guard.hpp); off by default.
   std::optional<double> gyro_range_rad_s;
   std::optional<double> accel_range_m_s2;
@@ -67,9 +68,13 @@ std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config);
 /// setting of the layered filter, not of '…'"), or nullopt when it was set.
 std::optional<std::string> set_latency(TrackerConfig& config, double latency_s);
 
+/// Sets a fixed gap threshold of gap_threshold_s (range (0, kMaxGapThreshold_s]), the one rule
+/// for the configuration file and the command line: the error to report, or nullopt when it was set.
+std::optional<std::string> set_gap_threshold(TrackerConfig& config, double gap_threshold_s);
+
 class Tracker {
  public:
-  /// Throws std::invalid_argument for an unknown filter name or a non-positive gap threshold.
+  /// Throws std::invalid_argument for an unknown filter name or a gap threshold out of range.
   explicit Tracker(const TrackerConfig& config);
 
   /// nullopt when the sample is dropped (counters() says why); otherwise the estimate at its time.
