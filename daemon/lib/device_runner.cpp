@@ -1,9 +1,12 @@
 #include "device_runner.hpp"
 
+#include "log_budget.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <optional>
 #include <thread>
 
@@ -16,6 +19,15 @@ constexpr auto kReadTimeout = std::chrono::milliseconds(100);
 
 std::int64_t now_ns(auto clock_now) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(clock_now.time_since_epoch()).count();
+}
+
+__extension__ typedef __int128 Int128;  // GCC/Clang; -Wpedantic-clean through __extension__
+
+// Device times are whatever a frame claims: sums and differences saturate at the ends of int64.
+std::int64_t saturate_ns(Int128 v) {
+  constexpr auto lo = std::numeric_limits<std::int64_t>::min();
+  constexpr auto hi = std::numeric_limits<std::int64_t>::max();
+  return static_cast<std::int64_t>(v < lo ? lo : (v > hi ? hi : v));
 }
 
 std::shared_ptr<spdlog::logger> device_log() {
@@ -34,17 +46,34 @@ std::int64_t SampleClock::unix_ns(std::int64_t timestamp_ns) {
   return timestamp_ns + offset_ns_;
 }
 
-std::int64_t SessionTimeline::map(std::int64_t device_ns, std::int64_t steady_ns) {
+std::int64_t SessionTimeline::map(std::int64_t device_ns, std::int64_t steady_ns, std::int64_t host_receive_ns) {
+  clock_jump_ns_.reset();
   if (!session_started_) {
     session_started_ = true;
     offset_ns_ = 0;
-    if (has_last_ && device_ns <= last_out_ns_)
-      offset_ns_ = last_out_ns_ + std::max<std::int64_t>(1, steady_ns - last_steady_ns_) - device_ns;
+    if (has_last_ && device_ns <= max_out_ns_)
+      offset_ns_ = Int128{max_out_ns_} + std::max<std::int64_t>(1, steady_ns - last_steady_ns_) - device_ns;
+    last_forward_step_ns_ = 0;
+  } else {
+    const Int128 device_step = Int128{device_ns} - last_device_ns_;
+    const bool has_host = host_receive_ns != 0 && last_host_ns_ != 0;
+    const Int128 host_step = has_host ? Int128{host_receive_ns} - last_host_ns_ : 0;
+    if (device_step < -kClockJumpNs || (has_host && device_step - host_step > kClockJumpNs)) {
+      // The device clock restarted: continue after the latest time handed out by the time that
+      // really passed since the previous sample.
+      const Int128 step = has_host ? std::max<Int128>(1, host_step) : std::max<std::int64_t>(1, last_forward_step_ns_);
+      offset_ns_ = Int128{max_out_ns_} + step - device_ns;
+      clock_jump_ns_ = saturate_ns(device_step);
+    } else if (device_step > 0) {
+      last_forward_step_ns_ = saturate_ns(device_step);
+    }
   }
-  const std::int64_t out = device_ns + offset_ns_;
+  const std::int64_t out = saturate_ns(Int128{device_ns} + offset_ns_);
+  max_out_ns_ = has_last_ ? std::max(max_out_ns_, out) : out;
   has_last_ = true;
-  last_out_ns_ = out;
   last_steady_ns_ = steady_ns;
+  last_device_ns_ = device_ns;
+  last_host_ns_ = host_receive_ns;
   return out;
 }
 
@@ -146,6 +175,8 @@ bool DeviceRunner::stream() {
 
   std::uint64_t dropped_logged = 0;
   auto last_drop_log = std::chrono::steady_clock::time_point{};
+  bool clock_restart_pending = false;
+  LogBudget clock_log(5, std::chrono::seconds(60));  // a device whose clock flaps cannot fill the log
   bool ended = false;
   std::shared_ptr<ReportBatch> batch;
   try {
@@ -171,8 +202,24 @@ bool DeviceRunner::stream() {
         while (status == drivers::ReadStatus::sample) {
           Report& report = batch->emplace_back();
           report.t_in_ns = now_ns(std::chrono::steady_clock::now());
-          sample.timestamp_ns = timeline_.map(sample.timestamp_ns, report.t_in_ns);
+          const std::int64_t device_ns = sample.timestamp_ns;
+          sample.timestamp_ns = timeline_.map(device_ns, report.t_in_ns, sample.host_receive_ns);
+          if (const auto jump_ns = timeline_.clock_jump_ns()) {
+            clock_restart_pending = true;
+            if (clock_log.allow()) {
+              const auto suppressed = clock_log.take_suppressed();
+              device_log()->warn("{}: device clock jumped {} by {:.3f} s (the device restarted?): time re-anchored, "
+                                 "streaming on{}",
+                                 path_, *jump_ns < 0 ? "back" : "forward", std::abs(static_cast<double>(*jump_ns)) * 1e-9,
+                                 suppressed ? fmt::format(" ({} more jumps not logged)", suppressed) : std::string());
+            }
+          }
           report.estimate = tracker->update(sample);
+          // The first estimate after a restart of the device clock carries the flag.
+          if (clock_restart_pending && report.estimate) {
+            report.estimate->status |= fusion::kStatusClockRestart;
+            clock_restart_pending = false;
+          }
           report.unix_ns = clock.unix_ns(sample.timestamp_ns);
           report.sample = sample;
           // Not cut short by stop_: samples the source has decoded already come from bytes it has

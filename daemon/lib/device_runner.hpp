@@ -13,6 +13,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -49,19 +50,37 @@ class SampleClock {
 /// time that passed in between, so recordings and clients never see time go backwards and a replay
 /// sees the absence as a gap. A session whose clock went on counting (Unix time, host time) is not
 /// shifted.
+/// Within a session, a device clock that jumps by more than kClockJumpNs is taken to have
+/// restarted (a flight controller that reboots while the link stays up counts from 0 again; one
+/// valid frame with a time far in the future): back by more than that, or forward by more than
+/// that beyond the host time that passed (only samples with a host receive time can show this; a
+/// replay at full speed cannot). The time line is anchored again, continuing after the last time
+/// handed out by the host time since the previous sample (or, without one, by the previous step),
+/// and clock_jump_ns() says so. A smaller step back is left to the tracker, which drops it.
 class SessionTimeline {
  public:
+  static constexpr std::int64_t kClockJumpNs = 2'000'000'000;
+
   /// The next timestamp given is the first of a new session.
   void new_session() { session_started_ = false; }
-  /// The timestamp to publish for a sample stamped `device_ns`, read at `steady_ns`.
-  std::int64_t map(std::int64_t device_ns, std::int64_t steady_ns);
+  /// The timestamp to publish for a sample stamped `device_ns`, read at `steady_ns`, received at
+  /// `host_receive_ns` (ImuSample::host_receive_ns; 0: none).
+  std::int64_t map(std::int64_t device_ns, std::int64_t steady_ns, std::int64_t host_receive_ns = 0);
+  /// The device clock's jump (new − previous device time) when the last map() re-anchored for it.
+  std::optional<std::int64_t> clock_jump_ns() const { return clock_jump_ns_; }
 
  private:
+  __extension__ typedef __int128 Int128;  // device times are whatever a frame claims
   bool session_started_ = false;
-  std::int64_t offset_ns_ = 0;
+  Int128 offset_ns_ = 0;
   bool has_last_ = false;
-  std::int64_t last_out_ns_ = 0;
+  std::int64_t max_out_ns_ = 0;  // the latest time handed out
   std::int64_t last_steady_ns_ = 0;
+  // This session's previous sample.
+  std::int64_t last_device_ns_ = 0;
+  std::int64_t last_host_ns_ = 0;
+  std::int64_t last_forward_step_ns_ = 0;
+  std::optional<std::int64_t> clock_jump_ns_;
 };
 
 /// Opens the device; throws when it cannot (not there yet, unplugged, no permission).

@@ -50,13 +50,14 @@ const Quat& q_flu_frd() {
   return q;
 }
 
-constexpr std::array<std::pair<std::uint32_t, const char*>, 6> kStatusNames{{
+constexpr std::array<std::pair<std::uint32_t, const char*>, 7> kStatusNames{{
     {fusion::kStatusInitializing, "initializing"},
     {fusion::kStatusAtRest, "rest"},
     {fusion::kStatusAccelRejected, "accel_rejected"},
     {fusion::kStatusMagDisturbed, "mag_disturbed"},
     {fusion::kStatusGap, "gap"},
     {fusion::kStatusSaturated, "saturated"},
+    {fusion::kStatusClockRestart, "clock_restart"},
 }};
 
 json status_flags(std::uint32_t status) {

@@ -127,6 +127,53 @@ TEST(DeviceFaultsE2e, BadValuesInValidFramesAreDroppedAndCountedNeverPublished) 
   EXPECT_NE(log.find("bad frames so far"), std::string::npos) << log;
 }
 
+TEST(DeviceFaultsE2e, DeviceClockThatRestartsKeepsStreaming) {
+  // A flight controller an hour after boot reboots while the link stays up (issue 16, item 5): its
+  // time_usec starts again near 0, which imud dropped as "time backwards" for an hour. Later one
+  // valid frame claims a time eleven days ahead, which made every later frame "backwards" until the
+  // port was reopened. Each is a restart of the device clock: every frame still gives an estimate,
+  // the time line keeps increasing, and each jump is said once in the log and in the ATT flags.
+  ScratchDir link_dir("restart-link");
+  PtyDevice device(link_dir.file("imu"));
+  Running r = start_two_devices("restart", link_dir.file("imu"));
+  ASSERT_NE(r.port, 0) << r.imud->log();
+  Watcher w(r.port);
+  ASSERT_TRUE(w.wait([&] { return w.att_t_ns["steady"].size() > 10; }, 60s)) << r.imud->log();
+
+  std::size_t sent = 0;
+  const auto send_run = [&](std::int64_t from_ns, int count) {
+    for (int k = 0; k < count; ++k) {
+      ASSERT_TRUE(device.send(good_sample(from_ns + k * kStepNs)));
+      ++sent;
+      std::this_thread::sleep_for(std::chrono::nanoseconds(kStepNs));
+    }
+  };
+  constexpr std::int64_t kS = 1'000'000'000;
+  send_run(3600 * kS, 200);                         // an hour after boot
+  std::this_thread::sleep_for(500ms);               // rebooting
+  send_run(800'000'000, 200);                       // counting from boot again
+  send_run(11 * 24 * 3600 * kS, 1);                 // one frame far in the future
+  send_run(800'000'000 + 201 * kStepNs, 200);       // and the real clock again
+  ASSERT_TRUE(w.wait([&] { return w.att_t_ns["faulty"].size() >= sent; }, 30s))
+      << w.att_t_ns["faulty"].size() << " of " << sent << "\n" << r.imud->log();
+  std::this_thread::sleep_for(200ms);
+  w.stop();
+
+  EXPECT_EQ(w.att_t_ns["faulty"].size(), sent) << "an estimate for every frame";
+  EXPECT_TRUE(strictly_increasing(w.att_t_ns["faulty"]));
+  EXPECT_EQ(w.clock_restarts["faulty"], 3) << "the reboot, the future frame, the return from it";
+  const std::string log = r.imud->log();
+  std::size_t jumps_logged = 0;
+  for (auto at = log.find("device clock jumped"); at != std::string::npos; at = log.find("device clock jumped", at + 1))
+    ++jumps_logged;
+  EXPECT_EQ(jumps_logged, 3u) << log;
+  EXPECT_NE(log.find("device clock jumped back by 3600."), std::string::npos) << log;
+  EXPECT_NE(log.find("device clock jumped forward"), std::string::npos) << log;
+  EXPECT_EQ(log.find("time backwards"), std::string::npos) << "nothing dropped\n" << log;
+  EXPECT_EQ(w.bad_lines, 0);
+  EXPECT_EQ(gaps_in(w.att_t_ns["steady"]), 0) << "the other device lost reports";
+}
+
 TEST(DeviceFaultsE2e, GarbageFloodIsAbsorbedFramesInItAreStillDecoded) {
   ScratchDir link_dir("flood-link");
   PtyDevice device(link_dir.file("imu"));

@@ -26,6 +26,9 @@ void Watcher::run() {
     for (const auto& v : j["q_world_body"]) norm2 += v.get<double>() * v.get<double>();
     if (!(std::abs(norm2 - 1.0) < 1e-6)) ++bad_lines;
     att_t_ns[j.value("device", "")].push_back(j.value("imud_t_ns", std::int64_t{0}));
+    if (const auto flags = j.find("imud_flags"); flags != j.end() && flags->is_array())
+      for (const auto& f : *flags)
+        if (f == "clock_restart") ++clock_restarts[j.value("device", "")];
   }
 }
 

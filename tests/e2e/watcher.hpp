@@ -40,6 +40,7 @@ class Watcher {
   std::mutex mutex;
   std::map<std::string, std::vector<std::int64_t>> att_t_ns;  // per device, in arrival order
   std::map<std::string, std::vector<json>> devices;           // DEVICE objects per path
+  std::map<std::string, long> clock_restarts;                  // ATT flagged "clock_restart", per device
   long bad_lines = 0;                                          // non-finite or non-unit output
 
  private:

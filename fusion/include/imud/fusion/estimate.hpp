@@ -16,6 +16,7 @@ enum StatusFlag : std::uint32_t {
   kStatusMagDisturbed = 1u << 3,         // magnetometer not used (field norm or dip off)
   kStatusGap = 1u << 4,                  // a gap in time preceded this sample
   kStatusSaturated = 1u << 5,            // a measurement at the sensor's range limit
+  kStatusClockRestart = 1u << 6,         // the device clock jumped (restarted); time re-anchored
 };
 
 struct Estimate {
