@@ -7,9 +7,10 @@
 //   → filter (integration and correction, chosen by name).
 // Initial orientation: TrackerConfig::initial_q_world_body when given, else from the first accepted
 // sample's accelerometer (tilt) and magnetometer (heading, magnetic north = +y); identity when that
-// sample has neither. When the device rests from its first sample on, the orientation is set
-// again when rest is declared (from the averaged gravity), since until then the still unknown bias
-// was being integrated. kStatusInitializing is set for the first startup_s seconds (long enough for a
+// sample has neither. When it has no field reading, the first sample with both within startup_s
+// sets the orientation again. When the device rests from its first sample on, the orientation is set
+// again when rest is declared (from the averaged gravity and the last field reading), since until
+// then the still unknown bias was being integrated. kStatusInitializing is set for the first startup_s seconds (long enough for a
 // start-up rest to yield a bias) and while the filter is in its own start-up phase.
 
 #include "imud/fusion/axis_remap.hpp"
@@ -45,8 +46,9 @@ struct TrackerConfig {
   AxisRemap axis_remap;
   /// Given initial orientation; nullopt: from the first accelerometer (and magnetometer) reading.
   std::optional<Quat> initial_q_world_body;
-  /// A step longer than this is a gap and is not integrated [s]; default 0.1; range > 0.
-  double gap_threshold_s = 0.1;
+  /// A step longer than this is a gap and is not integrated [s]; range (0, kMaxGapThreshold_s].
+  /// nullopt (default): learnt from the stream's own sample interval (input_guard.hpp).
+  std::optional<double> gap_threshold_s;
   /// Sensor ranges for saturation (see input_guard.hpp); off by default.
   std::optional<double> gyro_range_rad_s;
   std::optional<double> accel_range_m_s2;
@@ -66,9 +68,13 @@ std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config);
 /// setting of the layered filter, not of '…'"), or nullopt when it was set.
 std::optional<std::string> set_latency(TrackerConfig& config, double latency_s);
 
+/// Sets a fixed gap threshold of gap_threshold_s (range (0, kMaxGapThreshold_s]), the one rule
+/// for the configuration file and the command line: the error to report, or nullopt when it was set.
+std::optional<std::string> set_gap_threshold(TrackerConfig& config, double gap_threshold_s);
+
 class Tracker {
  public:
-  /// Throws std::invalid_argument for an unknown filter name or a non-positive gap threshold.
+  /// Throws std::invalid_argument for an unknown filter name or a gap threshold out of range.
   explicit Tracker(const TrackerConfig& config);
 
   /// nullopt when the sample is dropped (counters() says why); otherwise the estimate at its time.
@@ -89,6 +95,8 @@ class Tracker {
   bool initialized_ = false;
   bool remap_identity_ = true;
   bool start_rest_done_ = false;  // the start-up rest (if any) has re-anchored the orientation
+  std::optional<Vec3> last_mag_uT_;  // the last usable field reading (body), forgotten at a gap
+  bool awaiting_field_ = false;  // initialized without a field reading: the first one sets heading
   std::int64_t first_timestamp_ns_ = 0;
   std::int64_t startup_ns_ = 0;
 };
