@@ -74,11 +74,11 @@ TEST(MqttConfig, MistakesNameTheKey) {
             "imud.toml:2:10: mqtt.broker: expected mqtt://HOST[:PORT][/PREFIX] or mqtts://…");
   EXPECT_EQ(error_of("[mqtt]\nbroker = \"mqtt://h/a/#\"\n"),
             "imud.toml:2:10: mqtt.broker: the topic prefix must not contain the wildcards '+' or '#'");
-  EXPECT_EQ(error_of("[mqtt]\nqos = 3\n"), "imud.toml:2:7: mqtt.qos: must be in 0..2");
-  EXPECT_EQ(error_of("[mqtt]\nrate_hz = -1\n"), "imud.toml:2:11: mqtt.rate_hz: must be >= 0.000000");
+  EXPECT_EQ(error_of("[mqtt]\nqos = 3\n"), "imud.toml:2:7: mqtt.qos = 3 is outside its valid range [0, 2]");
+  EXPECT_EQ(error_of("[mqtt]\nrate_hz = -1\n"), "imud.toml:2:11: mqtt.rate_hz = -1 is outside its valid range [0, 10000]");
   EXPECT_EQ(error_of("[mqtt]\nimu = 1\n"), "imud.toml:2:7: mqtt.imu: expected true or false");
-  EXPECT_EQ(error_of("[mqtt]\nqueue_limit = 0\n"), "imud.toml:2:15: mqtt.queue_limit: must be in 1..1048576");
-  EXPECT_EQ(error_of("[mqtt]\nkeepalive_s = 2\n"), "imud.toml:2:15: mqtt.keepalive_s: must be in 5..65535");
+  EXPECT_EQ(error_of("[mqtt]\nqueue_limit = 0\n"), "imud.toml:2:15: mqtt.queue_limit = 0 is outside its valid range [1, 1048576]");
+  EXPECT_EQ(error_of("[mqtt]\nkeepalive_s = 2\n"), "imud.toml:2:15: mqtt.keepalive_s = 2 is outside its valid range [5, 65535]");
   EXPECT_EQ(error_of("[mqtt]\nretry_initial_s = 10\n"),
             "imud.toml:2:19: mqtt.retry_initial_s: mqtt.retry_max_s must be >= mqtt.retry_initial_s");
   EXPECT_EQ(error_of("[mqtt]\ncert_file = \"c.pem\"\n"),

@@ -7,6 +7,7 @@ imud_add_test_suite(imud_serial_tests
   host_time_smoother_test.cpp
   protocol_detector_test.cpp
   real_captures_test.cpp
+  arduplane_attitude_test.cpp
   serial_source_pty_test.cpp
   tty_baud_test.cpp
 )

@@ -50,16 +50,16 @@ TEST(HttpConfig, ConnectionLimitAndOriginsByDefault) {
 TEST(ClientsConfig, IdleTimeout) {
   EXPECT_EQ(parse_config("", "imud.toml").server.idle_timeout, std::chrono::seconds(60));
   EXPECT_EQ(parse_config("[clients]\nidle_timeout_s = 0\n", "imud.toml").server.idle_timeout, std::chrono::seconds(0));
-  EXPECT_EQ(error_of("[clients]\nidle_timeout_s = -1\n"), "imud.toml:2:18: clients.idle_timeout_s: must be in 0..86400");
+  EXPECT_EQ(error_of("[clients]\nidle_timeout_s = -1\n"), "imud.toml:2:18: clients.idle_timeout_s = -1 is outside its valid range [0, 86400]");
 }
 
 TEST(HttpConfig, MistakesNameTheKey) {
   EXPECT_EQ(error_of("[http]\nlisten = \"nowhere\"\n"),
             "imud.toml:2:10: http.listen: expected HOST:PORT, e.g. \"127.0.0.1:2948\"");
   EXPECT_EQ(error_of("[http]\nport = 80\n").substr(0, 26), "imud.toml:2:1: http.port: ");
-  EXPECT_EQ(error_of("[http]\nqueue_limit = 0\n"), "imud.toml:2:15: http.queue_limit: must be in 1..1048576");
+  EXPECT_EQ(error_of("[http]\nqueue_limit = 0\n"), "imud.toml:2:15: http.queue_limit = 0 is outside its valid range [1, 1048576]");
   EXPECT_EQ(error_of("http = 1\n"), "imud.toml:1:8: http: expected a table");
-  EXPECT_EQ(error_of("[http]\nmax_connections = 0\n"), "imud.toml:2:19: http.max_connections: must be in 1..65536");
+  EXPECT_EQ(error_of("[http]\nmax_connections = 0\n"), "imud.toml:2:19: http.max_connections = 0 is outside its valid range [1, 65536]");
   EXPECT_EQ(error_of("[http]\nallowed_origins = \"x\"\n").substr(0, 40), "imud.toml:2:19: http.allowed_origins: ex");
 }
 
