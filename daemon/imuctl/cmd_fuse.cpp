@@ -143,8 +143,8 @@ int run_fuse(const FuseOptions& o) {
     writer.write(formats::TumPose{estimate->timestamp_ns, Eigen::Vector3d::Zero(), estimate->q_world_body});
     ++written;
   }
-  if (reader.cut_last_line() != 0)
-    logger()->warn("{}:{}: last line cut short (no final newline), skipped", o.input, reader.cut_last_line());
+  if (csv && csv->cut_last_line() != 0)
+    logger()->warn("{}:{}: last line cut short (no final newline), skipped", o.input, csv->cut_last_line());
   if (!writer.flush()) throw formats::FormatError(o.output, 0, "write failed");
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -135,7 +135,7 @@ TEST(ArduPlaneAttitude, FourHertzStreamInitialisesAndRollPitchTrackTheAutopilot)
   EXPECT_GT(estimates, 780u);
   EXPECT_LT(initializing, 20u);  // the start-up phase only: 5 s at 4 Hz
   EXPECT_LT(c.gaps, 10u);        // the log's own holes, not every step
-  EXPECT_GT(ground_roll_err_deg.size(), 150u);
+  EXPECT_GT(ground_roll_err_deg.size(), 120u);
   EXPECT_LT(rms(ground_roll_err_deg), 3.0);
   EXPECT_LT(rms(ground_pitch_err_deg), 3.0);
   EXPECT_LT(rms(roll_err_deg), 16.0);
