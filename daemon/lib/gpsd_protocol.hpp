@@ -1,5 +1,5 @@
 #pragma once
-// gpsd's JSON client protocol (PROTOCOLS.md, gpsd_json(5)): request splitting and parsing, the
+// gpsd's JSON client protocol (docs/protocols.md, gpsd_json(5)): request splitting and parsing, the
 // watch policy a client holds, and the fixed-shape reply objects. Pure: no sockets, no clocks.
 
 #include <nlohmann/json.hpp>

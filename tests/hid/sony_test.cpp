@@ -1,4 +1,4 @@
-// DualShock 4 and DualSense decoders on reports laid out by hand from PROTOCOLS.md (offsets count
+// DualShock 4 and DualSense decoders on reports laid out by hand from docs/protocols.md (offsets count
 // the report-id byte), and their calibration from the feature report layout in hid-playstation.c.
 
 #include "imud/drivers/hid/crc32.hpp"

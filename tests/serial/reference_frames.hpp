@@ -1,5 +1,5 @@
 #pragma once
-// Frames built by hand from the specs in PROTOCOLS.md, shared by the serial tests. Nothing here calls
+// Frames built by hand from the specs in docs/protocols.md, shared by the serial tests. Nothing here calls
 // imud's encoders or checksums: the MAVLink CRC comes from an independent bit-by-bit implementation.
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the HID report streams in this folder and their golden outputs.
 
-The streams are synthesised from the report layouts in shared/PROTOCOLS.md (Linux hid-playstation.c,
+The streams are synthesised from the report layouts in docs/protocols.md (Linux hid-playstation.c,
 the HID Sensor usage tables), not captured from a device: this machine has none. The golden values
 are computed here, from the chosen raw counts and calibration with the formulas written out below,
 independently of the C++ decoders they check.

@@ -1,5 +1,5 @@
 #pragma once
-// Device URIs (DESIGN.md): scheme:path?key=value&key=value
+// Device URIs (docs/design.md): scheme:path?key=value&key=value
 //   sim:NAME  sim:FILE.toml  replay:FILE?speed=max&loop=1  serial:/dev/ttyUSB0?baud=115200
 //   hid:VID:PID  hid:/dev/hidrawN
 

@@ -8,7 +8,7 @@
 
 namespace imud::fusion {
 
-/// Status bits, published with every estimate (STYLE.md: bad input shows as state, not as errors).
+/// Status bits, published with every estimate (docs/design.md: bad input shows as state, not as errors).
 enum StatusFlag : std::uint32_t {
   kStatusInitializing = 1u << 0,         // no initial orientation / bias yet
   kStatusAtRest = 1u << 1,               // rest detector says the device is still

@@ -31,7 +31,7 @@ Quat inverse(const Quat& q);
 Vec3 rotate_by_sandwich(const Quat& q_a_b, const Vec3& v_b);
 
 /// The same rotation as a matrix: R(q) v_b = v_a. Eigen's toRotationMatrix, which is the transpose of
-/// the lecture's printed matrix (see DESIGN.md errata).
+/// the lecture's printed matrix (see docs/design.md errata).
 Mat3 to_matrix(const Quat& q_a_b);
 
 /// Unit quaternion of a rotation matrix (Shepperd's method, as Eigen implements it), with w >= 0.

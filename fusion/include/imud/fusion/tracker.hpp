@@ -1,7 +1,7 @@
 #pragma once
 // One tracker per device: samples in, orientation estimates out.
 //
-// Stages, in order (STYLE.md: small pieces, each tested alone):
+// Stages, in order (docs/design.md: small pieces, each tested alone):
 //   axis remap (mounting) → input rules (InputGuard: NaN, time order, gaps, saturation)
 //   → rest detection and rest bias (RestDetector, GyroBiasEstimator) → bias removal
 //   → filter (integration and correction, chosen by name).

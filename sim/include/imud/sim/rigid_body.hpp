@@ -3,7 +3,7 @@
 //
 //   v = P / m
 //   ω_world = I_world⁻¹ L = R I_body⁻¹ Rᵀ L      (the lecture prints Rᵀ I_body⁻¹ R: wrong, see
-//                                                 DESIGN.md errata; world inertia is R I_body Rᵀ)
+//                                                 docs/design.md errata; world inertia is R I_body Rᵀ)
 //   q̇ = ½ [0, ω_world] ⊗ q  (= ½ q ⊗ [0, ω_body])
 //   Ṗ = Σ F_i,   L̇ = Σ (r_i − x) × F_i + Σ τ_j
 //

@@ -57,7 +57,7 @@ struct Scenario {
   /// only rotation evolves (a sensor turned in place; the accelerometer then reads −g).
   bool pivot = false;
 
-  /// World ENU, gravity along −z (DESIGN.md); a scenario may choose another frame (the lecture's y up).
+  /// World ENU, gravity along −z (docs/design.md); a scenario may choose another frame (the lecture's y up).
   Vec3 gravity_world_m_s2{0.0, 0.0, -fusion::kStandardGravity_m_s2};
 
   std::vector<ForceSpec> forces;

@@ -1,5 +1,5 @@
 #pragma once
-// Sony DualSense motion data (PROTOCOLS.md, Linux hid-playstation.c): pure decoder of one USB input
+// Sony DualSense motion data (docs/protocols.md, Linux hid-playstation.c): pure decoder of one USB input
 // report 0x01, 64 bytes, offsets counting the report-id byte: 16–21 gyro x, y, z, 22–27 accel x, y,
 // z (i16), 28–31 sensor timestamp (u32, ticks of 1/3 µs). Calibration from feature report 0x05.
 

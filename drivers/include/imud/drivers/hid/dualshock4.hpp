@@ -1,5 +1,5 @@
 #pragma once
-// Sony DualShock 4 motion data (PROTOCOLS.md, Linux hid-playstation.c): pure decoders of one input
+// Sony DualShock 4 motion data (docs/protocols.md, Linux hid-playstation.c): pure decoders of one input
 // report. Offsets count the report-id byte. USB (and the wireless dongle) report 0x01, 64 bytes:
 // 10–11 sensor timestamp (u16, 16/3 µs ticks, wraps), 12 temperature, 13–18 gyro x, y, z, 19–24
 // accel x, y, z (i16). Bluetooth report 0x11, 78 bytes: the same block 2 bytes later, CRC32 last.

@@ -32,7 +32,7 @@ struct ImuCalibration {
 };
 
 /// Nominal resolutions when a controller gives no usable calibration: gyro 16 counts per deg/s, accel
-/// 8192 counts per g (PROTOCOLS.md), no bias.
+/// 8192 counts per g (docs/protocols.md), no bias.
 inline constexpr double kNominalGyroCountsPerDegS = 16.0;
 inline constexpr double kNominalAccelCountsPerG = 8192.0;
 ImuCalibration nominal_calibration();

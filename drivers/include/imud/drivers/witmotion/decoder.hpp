@@ -42,7 +42,7 @@ enum class FrameType : std::uint8_t {
   quaternion = 0x59,
 };
 
-/// Which of the four 0x59 words is the scalar: the vendor does not say (PROTOCOLS.md). Its SDK names
+/// Which of the four 0x59 words is the scalar: the vendor does not say (docs/protocols.md). Its SDK names
 /// them q0…q3, the usual scalar-first naming, so that is the default; a third-party library
 /// documents X, Y, Z, W.
 enum class QuaternionOrder { wxyz, xyzw };

@@ -1,6 +1,6 @@
 #pragma once
 // x-IMU3 (x-io Technologies): pure decoder of one message as the framer returns it (no LF; binary
-// messages already unstuffed). PROTOCOLS.md:
+// messages already unstuffed). docs/protocols.md:
 //   ASCII  I,<µs>,gx,gy,gz,ax,ay,az (deg/s, g)   M,<µs>,x,y,z (a.u.)   Q,<µs>,w,x,y,z
 //   binary 0x80 + letter, u64 µs, float32 arguments (0xC9 inertial, 0xCD magnetometer, 0xD1 quaternion)
 // Other messages (A, JSON replies, …) are unsupported_message. The body frame is the device's.
