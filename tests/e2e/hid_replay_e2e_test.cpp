@@ -21,14 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace hid = drivers::hid;
 
-fs::path only_device_dir(const fs::path& record_dir) {
-  std::vector<fs::path> dirs;
-  for (const auto& e : fs::directory_iterator(record_dir))
-    if (e.is_directory()) dirs.push_back(e.path());
-  EXPECT_EQ(dirs.size(), 1u) << record_dir;
-  return dirs.empty() ? record_dir : dirs[0];
-}
-
 // imud replaying `recording` as fast as it goes, recording into `record_dir`.
 fs::path replay_and_record(const ScratchDir& dir, const std::string& recording, const std::string& record_dir,
                            const std::string& log) {

@@ -4,6 +4,7 @@
 // client must lose no report, the daemon's memory must stay bounded, and STATS must count each case.
 
 #include "imud_process.hpp"
+#include "web_client.hpp"
 
 #include <gtest/gtest.h>
 
@@ -37,19 +38,6 @@ constexpr bool kAddressSanitizer = false;
 #endif
 constexpr int kMaxBadRequests = 8;
 constexpr int kQueueLimitLines = 8192;
-
-int connect_raw(std::uint16_t port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(port);
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
 
 void send_all(int fd, const std::string& bytes) {
   std::size_t sent = 0;
@@ -162,15 +150,15 @@ TEST(HostileClientsE2e, EveryoneElseKeepsFullRateAndEachCaseIsCounted) {
   const long rss_before_kib = resident_kib(r.imud->pid());
 
   // One that never reads: asks for everything, then lets its buffers fill.
-  const int never_reads = connect_raw(r.port);
+  const int never_reads = connect_loopback(r.port);
   send_all(never_reads, "?WATCH={\"enable\":true,\"json\":true,\"imu\":true}\n");
 
   // One that says nothing after connecting.
-  const int silent = connect_raw(r.port);
+  const int silent = connect_loopback(r.port);
 
   // An endless line: 8 MiB without a newline, then a newline and a good request.
   std::thread endless([&] {
-    const int fd = connect_raw(r.port);
+    const int fd = connect_loopback(r.port);
     const std::string block(64 * 1024, 'a');
     for (int i = 0; i < 128; ++i) send_all(fd, block);
     send_all(fd, "\n?VERSION;\n");
@@ -183,7 +171,7 @@ TEST(HostileClientsE2e, EveryoneElseKeepsFullRateAndEachCaseIsCounted) {
 
   // Malformed JSON, answered, and the connection is still good for the next request.
   std::thread bad_json([&] {
-    const int fd = connect_raw(r.port);
+    const int fd = connect_loopback(r.port);
     send_all(fd, "?WATCH={\"enable\":tru}\n?WATCH={\"rate\":\"fast\"}\n?DEVICES;\n");
     const Received got = read_until_closed(fd, 2s);
     EXPECT_FALSE(got.closed_by_daemon);
@@ -195,7 +183,7 @@ TEST(HostileClientsE2e, EveryoneElseKeepsFullRateAndEachCaseIsCounted) {
 
   // Binary garbage: the daemon hangs up after kMaxBadRequests bad requests in a row.
   std::thread garbage([&] {
-    const int fd = connect_raw(r.port);
+    const int fd = connect_loopback(r.port);
     std::mt19937 rng(9);
     std::string bytes(256 * 1024, '\0');
     for (auto& b : bytes) b = static_cast<char>(rng());
@@ -208,7 +196,7 @@ TEST(HostileClientsE2e, EveryoneElseKeepsFullRateAndEachCaseIsCounted) {
   // Hundreds connecting and leaving in a loop, half of them without reading the banner.
   std::thread churn([&] {
     for (int i = 0; i < 300; ++i) {
-      const int fd = connect_raw(r.port);
+      const int fd = connect_loopback(r.port);
       if (fd < 0) continue;
       if (i % 2 == 0) read_until_closed(fd, 0ms);
       ::close(fd);
@@ -224,7 +212,7 @@ TEST(HostileClientsE2e, EveryoneElseKeepsFullRateAndEachCaseIsCounted) {
   std::vector<int> fillers;
   std::string refused_text;
   for (int i = 0; i < kMaxClients + 4 && refused_text.empty(); ++i) {
-    const int fd = connect_raw(r.port);
+    const int fd = connect_loopback(r.port);
     ASSERT_GE(fd, 0);
     const std::string line = first_line(fd, 10s);
     if (line.find("VERSION") != std::string::npos)

@@ -15,6 +15,14 @@
 
 namespace imud::e2e {
 
+std::filesystem::path only_device_dir(const std::filesystem::path& record_dir) {
+  std::vector<std::filesystem::path> dirs;
+  for (const auto& e : std::filesystem::directory_iterator(record_dir))
+    if (e.is_directory()) dirs.push_back(e.path());
+  EXPECT_EQ(dirs.size(), 1u) << record_dir;
+  return dirs.empty() ? record_dir : dirs[0];
+}
+
 namespace fs = std::filesystem;
 
 ScratchDir::ScratchDir(const std::string& tag) {

@@ -19,6 +19,10 @@ using json = nlohmann::json;
 using namespace std::chrono_literals;
 
 /// A fresh directory under the system temp dir, removed at the end.
+/// The one device directory under a recording (`--record DIR` makes one per device); a test
+/// failure, and DIR itself, when there is not exactly one.
+std::filesystem::path only_device_dir(const std::filesystem::path& record_dir);
+
 class ScratchDir {
  public:
   explicit ScratchDir(const std::string& tag);

@@ -12,15 +12,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The one device directory under a recording.
-fs::path only_device_dir(const fs::path& record_dir) {
-  std::vector<fs::path> dirs;
-  for (const auto& e : fs::directory_iterator(record_dir))
-    if (e.is_directory()) dirs.push_back(e.path());
-  EXPECT_EQ(dirs.size(), 1u) << record_dir;
-  return dirs.empty() ? record_dir : dirs[0];
-}
-
 bool ends_with_newline(const std::string& path) {
   const std::string text = read_text(path);
   return !text.empty() && text.back() == '\n';
