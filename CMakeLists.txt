@@ -33,6 +33,10 @@ include(cmake/build_info.cmake)
 add_subdirectory(daemon)
 include(cmake/install.cmake)
 
+if(IMUD_BUILD_TESTS OR IMUD_BUILD_BENCH)
+  include(cmake/broad_data.cmake)
+endif()
+
 if(IMUD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -8,7 +8,8 @@ function(imud_add_test_suite name)
   target_link_libraries(${name} PRIVATE Eigen3::Eigen)
   target_compile_definitions(${name} PRIVATE
     IMUD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    IMUD_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    IMUD_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    IMUD_BROAD_DIR="${IMUD_BROAD_DIR}")
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 endfunction()
 

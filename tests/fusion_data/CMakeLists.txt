@@ -1,4 +1,4 @@
-# The tracker on recorded BROAD trials (shared datasets; each test skips when they are absent).
+# The tracker on the recorded BROAD trials (tests/data/broad, unpacked into the build directory).
 imud_add_test_suite(imud_fusion_data_tests
   broad_regression_test.cpp
 )

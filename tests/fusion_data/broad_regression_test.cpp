@@ -25,7 +25,8 @@
 namespace imud::fusion {
 namespace {
 
-const std::string kBroadDir = std::string(IMUD_SOURCE_DIR) + "/../shared/datasets/broad/";
+// Unpacked from tests/data/broad/broad.tar.xz by the build (cmake/broad_data.cmake).
+const std::string kBroadDir = std::string(IMUD_BROAD_DIR) + "/";
 
 struct Trial {
   std::vector<StampedOrientation> truth;
@@ -91,7 +92,7 @@ std::array<double, 3> broad_errors_rad(const Wxyz& est, const Wxyz& truth) {
 
 TEST(BroadRegression, MetricMatchesBroadDefinitionOnTrialRows) {
   const auto trial = load_trial("02_undisturbed_slow_rotation_B");
-  if (!trial) GTEST_SKIP() << "BROAD trial 02 not found under " << kBroadDir;
+  ASSERT_TRUE(trial) << "BROAD trial 02 not found under " << kBroadDir;
   const auto estimate = run_tracker(*trial, TrackerConfig{}, 60'000'000'000);
   int checked = 0;
   for (std::size_t k = 0; k < estimate.size() && k < trial->truth.size(); k += 1999) {
@@ -121,7 +122,7 @@ Scores score(const Trial& trial, const std::vector<StampedOrientation>& estimate
 
 TEST(BroadRegression, SlowRotationTrial02) {
   const auto trial = load_trial("02_undisturbed_slow_rotation_B");
-  if (!trial) GTEST_SKIP() << "BROAD trial 02 not found under " << kBroadDir;
+  ASSERT_TRUE(trial) << "BROAD trial 02 not found under " << kBroadDir;
   TrackerConfig complementary;
   complementary.filter = "complementary";
   const Scores s = score(*trial, run_tracker(*trial, complementary));
@@ -135,7 +136,7 @@ TEST(BroadRegression, FastTranslationTrial16WithAccelRejection) {
   // The first 80 s (the movement starts at 35 s): vigorous translation, with the accelerometer
   // rejection on, which once let the low-pass drift off gravity here (tens of degrees).
   const auto trial = load_trial("16_undisturbed_fast_translation_B");
-  if (!trial) GTEST_SKIP() << "BROAD trial 16 not found under " << kBroadDir;
+  ASSERT_TRUE(trial) << "BROAD trial 16 not found under " << kBroadDir;
   TrackerConfig config;
   config.filter = "complementary";
   config.complementary.accel_rejection_m_s2 = 5.0;
@@ -187,7 +188,7 @@ TEST(BroadRegression, LayeredFilterOnAllNineTrials) {
   int trials = 0;
   for (const LayeredExpectation& x : kLayered) {
     const auto trial = load_trial(x.trial);
-    if (!trial) GTEST_SKIP() << "BROAD trial " << x.trial << " not found under " << kBroadDir;
+    ASSERT_TRUE(trial) << "BROAD trial " << x.trial << " not found under " << kBroadDir;
     const Scores s = score(*trial, run_tracker(*trial, config));
     const Scores s6 = score(*trial, run_without_mag(*trial, config));
     // 3 % (at least 0.02°) above the scores at the time of writing.
