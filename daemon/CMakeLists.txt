@@ -1,28 +1,30 @@
 # The daemon's internals as a library, so the tests link the same code the binary runs.
+# Folders by concern, each including only those listed before it: protocol/ (the client protocol,
+# transport-free), config/ (settings and their ranges), the publishers tcp/, web/, mqtt/ and
+# record/, and core/ (device runners and the daemon that wires them to the publishers).
 add_library(imud_daemon_core
-  lib/gpsd_protocol.cpp
-  lib/report.cpp
-  lib/listen_address.cpp
-  lib/protocol_session.cpp
-  lib/client_session.cpp
-  lib/server.cpp
-  lib/config.cpp
-  lib/layered_settings.cpp
-  lib/recorder.cpp
-  lib/device_runner.cpp
-  lib/daemon.cpp
-  lib/tcp_client.cpp
-  lib/http_files.cpp
-  lib/http_session.cpp
-  lib/http_server.cpp
-  lib/web_hub.cpp
-  lib/web_session.cpp
-  lib/mqtt_options.cpp
-  lib/mqtt_topics.cpp
-  lib/mqtt_outbox.cpp
-  lib/mqtt_publisher.cpp
+  protocol/gpsd_protocol.cpp
+  protocol/report.cpp
+  protocol/protocol_session.cpp
+  config/listen_address.cpp
+  config/config.cpp
+  config/layered_settings.cpp
+  config/mqtt_options.cpp
+  tcp/client_session.cpp
+  tcp/server.cpp
+  record/recorder.cpp
+  web/http_files.cpp
+  web/http_session.cpp
+  web/http_server.cpp
+  web/web_hub.cpp
+  web/web_session.cpp
+  mqtt/mqtt_topics.cpp
+  mqtt/mqtt_outbox.cpp
+  mqtt/mqtt_publisher.cpp
+  core/device_runner.cpp
+  core/daemon.cpp
 )
-target_include_directories(imud_daemon_core PUBLIC lib)
+target_include_directories(imud_daemon_core PUBLIC protocol config tcp web mqtt record core)
 # Standalone Asio (Debian libasio-dev) is header-only and has no CMake target.
 target_compile_definitions(imud_daemon_core PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED
   IMUD_VERSION_STRING="${PROJECT_VERSION}")
@@ -39,7 +41,7 @@ target_link_libraries(imud_daemon_core PRIVATE Boost::headers)
 # because the MQTT tests subscribe with it too.
 pkg_check_modules(libmosquitto REQUIRED IMPORTED_TARGET GLOBAL libmosquitto)
 target_link_libraries(imud_daemon_core PRIVATE PkgConfig::libmosquitto)
-set_source_files_properties(lib/http_server.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(web/http_server.cpp PROPERTIES COMPILE_DEFINITIONS
   "IMUD_WEB_ROOT=\"${PROJECT_SOURCE_DIR}/web\";IMUD_NODE_MODULES=\"${PROJECT_SOURCE_DIR}/node_modules\"")
 
 # --help's device text and --version (cmake/build_info.cmake generates the header it reads).
@@ -48,6 +50,12 @@ target_include_directories(imud_build_info PUBLIC build_info PRIVATE ${PROJECT_B
 target_link_libraries(imud_build_info PRIVATE Eigen3::Eigen spdlog::spdlog CLI11::CLI11 tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json Boost::headers PkgConfig::libserialport PkgConfig::hidapi PkgConfig::libmosquitto)
 imud_target_defaults(imud_build_info)
+
+# imuctl's blocking line client, also what the end-to-end tests talk to imud with.
+add_library(imud_tcp_client STATIC imuctl/tcp_client.cpp)
+target_include_directories(imud_tcp_client PUBLIC imuctl)
+imud_target_defaults(imud_tcp_client)
+imud_glue_code(imud_tcp_client)
 
 add_executable(imuctl
   imuctl/main.cpp
@@ -60,7 +68,7 @@ add_executable(imuctl
   imuctl/cmd_hid.cpp
   imuctl/stop_signal.cpp
 )
-target_link_libraries(imuctl PRIVATE imud_build_info imud_daemon_core imud::sim imud::formats imud::fusion CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(imuctl PRIVATE imud_build_info imud_daemon_core imud_tcp_client imud::sim imud::formats imud::fusion CLI11::CLI11 spdlog::spdlog)
 imud_target_defaults(imuctl)
 # One translation unit for all commands: each includes CLI11, which is header-only, so its code was
 # compiled (and, under the sanitizers, instrumented) once per command file.

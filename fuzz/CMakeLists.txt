@@ -15,7 +15,7 @@ if(IMUD_FUZZ)
   target_compile_options(imud_drivers PRIVATE ${fuzz_coverage})
   set_property(SOURCE ${PROJECT_SOURCE_DIR}/sim/src/scenario.cpp TARGET_DIRECTORY imud_sim
     APPEND PROPERTY COMPILE_OPTIONS ${fuzz_coverage})
-  set_property(SOURCE ${PROJECT_SOURCE_DIR}/daemon/lib/config.cpp ${PROJECT_SOURCE_DIR}/daemon/lib/gpsd_protocol.cpp
+  set_property(SOURCE ${PROJECT_SOURCE_DIR}/daemon/config/config.cpp ${PROJECT_SOURCE_DIR}/daemon/protocol/gpsd_protocol.cpp
     TARGET_DIRECTORY imud_daemon_core APPEND PROPERTY COMPILE_OPTIONS ${fuzz_coverage})
 else()
   add_library(imud_fuzz_replay STATIC replay_main.cpp)

@@ -17,7 +17,7 @@ imud_add_test_suite(imud_e2e_tests
   hid_replay_e2e_test.cpp
   hostile_input_e2e_test.cpp
 )
-# The line client (real POSIX sockets) comes from the daemon library; the daemon itself is the binary.
-target_link_libraries(imud_e2e_tests PRIVATE imud_daemon_core imud::formats)
+# The line client (real POSIX sockets) is imuctl's (imud_tcp_client); the daemon itself is the binary.
+target_link_libraries(imud_e2e_tests PRIVATE imud_daemon_core imud_tcp_client imud::formats)
 add_dependencies(imud_e2e_tests imud imuctl)
 imud_glue_code(imud_e2e_tests)
