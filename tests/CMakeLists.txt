@@ -6,6 +6,8 @@ function(imud_add_test_suite name)
   # Every suite includes GoogleTest and most include Eigen: parse them once per suite, not per file.
   target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>)
   target_link_libraries(${name} PRIVATE Eigen3::Eigen)
+  # What several suites share: temporary directories, the configuration error reader.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${name} PRIVATE
     IMUD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     IMUD_BINARY_DIR="${PROJECT_BINARY_DIR}")

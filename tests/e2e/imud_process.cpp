@@ -25,17 +25,6 @@ std::filesystem::path only_device_dir(const std::filesystem::path& record_dir) {
 
 namespace fs = std::filesystem;
 
-ScratchDir::ScratchDir(const std::string& tag) {
-  path_ = fs::temp_directory_path() / ("imud_e2e_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(path_);
-  fs::create_directories(path_);
-}
-
-ScratchDir::~ScratchDir() {
-  std::error_code ec;
-  fs::remove_all(path_, ec);
-}
-
 void write_motion_csv(const std::string& path, int count, double rate_hz) {
   std::ofstream out(path);
   out << "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"

@@ -3,6 +3,7 @@
 // process whose log goes to a file the test can search.
 
 #include "tcp_client.hpp"
+#include "temp_dir.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -18,21 +19,12 @@ namespace imud::e2e {
 using json = nlohmann::json;
 using namespace std::chrono_literals;
 
-/// A fresh directory under the system temp dir, removed at the end.
 /// The one device directory under a recording (`--record DIR` makes one per device); a test
 /// failure, and DIR itself, when there is not exactly one.
 std::filesystem::path only_device_dir(const std::filesystem::path& record_dir);
 
-class ScratchDir {
- public:
-  explicit ScratchDir(const std::string& tag);
-  ~ScratchDir();
-  const std::filesystem::path& path() const { return path_; }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
-};
+/// The suites' one temporary directory (tests/support/temp_dir.hpp), by its end-to-end name.
+using ScratchDir = imud::testing::TempDir;
 
 /// Writes `count` samples at `rate_hz` of a slow wobble (gyro, accel near 1 g, and a magnetometer).
 void write_motion_csv(const std::string& path, int count, double rate_hz);

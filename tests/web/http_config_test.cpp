@@ -1,6 +1,6 @@
 // The [http] section of the configuration file.
 #include "config.hpp"
-#include "../daemon/config_error_of.hpp"
+#include "config_error_of.hpp"
 
 #include <gtest/gtest.h>
 
