@@ -12,6 +12,7 @@
 #include "gpsd_protocol.hpp"
 #include "mqtt_options.hpp"
 #include "report.hpp"
+#include "report_sink.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -28,7 +29,7 @@ struct MqttStats {
   std::uint64_t connections = 0;             // successful connections (1 + reconnects)
 };
 
-class MqttPublisher {
+class MqttPublisher final : public ReportSink {
  public:
   /// Throws std::runtime_error for settings libmosquitto refuses (an unreadable CA file, a
   /// certificate without its key). Connects only at start(), and never fails for a broker that is
@@ -38,12 +39,12 @@ class MqttPublisher {
   MqttPublisher(const MqttPublisher&) = delete;
   MqttPublisher& operator=(const MqttPublisher&) = delete;
 
-  void start();
+  void start() override;
   /// Any thread; a lock and a push, never a wait on the broker.
-  void publish(std::size_t device, std::shared_ptr<const ReportBatch> batch);
-  void set_device(std::size_t device, const DeviceInfo& info);
+  void publish(std::size_t device, std::shared_ptr<const ReportBatch> batch) override;
+  void set_device(std::size_t device, const DeviceInfo& info) override;
   /// Sends what is queued (at most ~1 s more), announces "offline", disconnects, logs the counts.
-  void stop();
+  void stop() override;
 
   MqttStats stats() const;
   /// "mqtt://HOST:PORT, topics PREFIX/HOSTNAME/…", for the start-up log line.

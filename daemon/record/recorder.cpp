@@ -50,14 +50,12 @@ DeviceRecorder::DeviceRecorder(const std::string& dir, const std::string& device
 DeviceRecorder::~DeviceRecorder() { close(); }
 
 void DeviceRecorder::write(const fusion::ImuSample& sample, const std::optional<fusion::Estimate>& estimate) {
-  std::lock_guard lock(mutex_);
   if (!samples_) return;
   samples_->write(sample);
   if (estimate) estimates_->write(formats::TumPose{estimate->timestamp_ns, Eigen::Vector3d::Zero(), estimate->q_world_body});
 }
 
 void DeviceRecorder::write_raw(std::int64_t receive_ns, std::span<const std::uint8_t> bytes) {
-  std::lock_guard lock(mutex_);
   if (!samples_) return;
   if (!raw_) {
     // A HID source hands over its recording already as text (drivers/hid/hid_recording.hpp), its
@@ -86,7 +84,6 @@ void DeviceRecorder::write_raw(std::int64_t receive_ns, std::span<const std::uin
 }
 
 void DeviceRecorder::flush() {
-  std::lock_guard lock(mutex_);
   if (!samples_) return;
   // The streams buffer, so a full disk shows here (or in a raw write), not in write().
   if (!samples_->flush()) return fail("writing imu.csv failed");
@@ -106,10 +103,136 @@ void DeviceRecorder::fail(const std::string& what) {
 }
 
 void DeviceRecorder::close() {
-  std::lock_guard lock(mutex_);
   samples_.reset();  // the writers flush in their destructors
   estimates_.reset();
   raw_.reset();
+}
+
+Recorder::Recorder(const std::string& dir, const std::vector<std::string>& device_paths,
+                   const std::vector<std::string>& uris, std::size_t queue_limit)
+    : queue_limit_(std::max<std::size_t>(queue_limit, 1)) {
+  for (std::size_t i = 0; i < device_paths.size(); ++i)
+    devices_.push_back(std::make_unique<DeviceRecorder>(dir, device_paths[i], uris.at(i)));
+}
+
+Recorder::~Recorder() { stop(); }
+
+std::vector<std::string> Recorder::directories() const {
+  std::vector<std::string> out;
+  for (const auto& d : devices_) out.push_back(d->directory());
+  return out;
+}
+
+void Recorder::start() {
+  if (writer_.joinable() || stopped_) return;
+  writer_ = std::thread([this] { write_loop(); });
+}
+
+void Recorder::set_device(std::size_t device, const DeviceInfo& info) { (void)device, (void)info; }
+
+void Recorder::publish(std::size_t device, std::shared_ptr<const ReportBatch> batch) {
+  if (batch->empty()) return;
+  Entry e;
+  e.device = device;
+  e.reports = std::move(batch);
+  push(std::move(e));
+}
+
+void Recorder::record_raw(std::size_t device, std::int64_t receive_ns, std::span<const std::uint8_t> bytes) {
+  Entry e;
+  e.device = device;
+  e.receive_ns = receive_ns;
+  e.raw.assign(bytes.begin(), bytes.end());
+  push(std::move(e));
+}
+
+void Recorder::push(Entry entry) {
+  {
+    const std::lock_guard lock(mutex_);
+    if (stopping_) return;
+    if (queue_.size() >= queue_limit_) {
+      ++dropped_;
+      if (drop_log_.allow())
+        record_log()->warn("record: the disk is too slow, queue of {} full: {} batches or raw chunks not recorded so "
+                           "far{}",
+                           queue_limit_, dropped_, drop_log_.not_logged());
+      return;
+    }
+    queue_.push_back(std::move(entry));
+  }
+  work_cv_.notify_one();
+}
+
+bool Recorder::wait_for_room(std::chrono::steady_clock::time_point deadline, const std::atomic<bool>& stop) {
+  std::unique_lock lock(mutex_);
+  const auto has_room = [&] { return queue_.size() <= queue_limit_ / 2 || stopping_; };
+  constexpr auto kStopCheck = std::chrono::milliseconds(100);
+  while (!has_room() && !stop && std::chrono::steady_clock::now() < deadline)
+    room_cv_.wait_until(lock, std::min(deadline, std::chrono::steady_clock::now() + kStopCheck));
+  return has_room();
+}
+
+void Recorder::write_loop() {
+  auto last_flush = std::chrono::steady_clock::now();
+  bool unflushed = false;
+  std::deque<Entry> work;
+  for (;;) {
+    bool stopping = false;
+    {
+      std::unique_lock lock(mutex_);
+      work_cv_.wait_for(lock, kFlushInterval, [&] { return !queue_.empty() || stopping_; });
+      work.swap(queue_);
+      stopping = stopping_;
+    }
+    room_cv_.notify_all();
+    for (const Entry& e : work) write(e);
+    unflushed = unflushed || !work.empty();
+    work.clear();
+    const auto now = std::chrono::steady_clock::now();
+    if (unflushed && now - last_flush >= kFlushInterval) {
+      for (const auto& d : devices_) d->flush();
+      last_flush = now;
+      unflushed = false;
+    }
+    if (stopping) return;
+  }
+}
+
+void Recorder::write(const Entry& e) {
+  if (e.device >= devices_.size()) return;
+  DeviceRecorder& d = *devices_[e.device];
+  if (!e.reports) return d.write_raw(e.receive_ns, e.raw);
+  for (const Report& r : *e.reports) d.write(r.sample, r.estimate);
+}
+
+void Recorder::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  {
+    const std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  work_cv_.notify_one();
+  room_cv_.notify_all();
+  if (writer_.joinable()) {
+    writer_.join();  // it writes what was queued first
+  } else {
+    for (const Entry& e : queue_) write(e);  // never started
+    queue_.clear();
+  }
+  for (const auto& d : devices_) d->close();
+  if (dropped_ > 0)
+    record_log()->warn("record: {} batches or raw chunks were not recorded (the disk was too slow)", dropped_);
+}
+
+std::uint64_t Recorder::dropped() const {
+  const std::lock_guard lock(mutex_);
+  return dropped_;
+}
+
+std::size_t Recorder::queued() const {
+  const std::lock_guard lock(mutex_);
+  return queue_.size();
 }
 
 }  // namespace imud::daemon

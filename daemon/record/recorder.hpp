@@ -8,24 +8,32 @@
 //   raw.hidrec     for HID devices instead: what the device delivered as a HID recording
 //                  (imud/drivers/hid/hid_recording.hpp), which `replay:` plays back through the same
 //                  decoders; the source hands it over as text, header first
-// Writes come from the device's reader thread; flush() comes from the event loop's timer at least
-// once a second, so a crash loses at most a second, and a line cut short is dropped on replay.
+// The reader threads only queue what is to be written (Recorder, a ReportSink): one writer thread
+// does every fwrite and flushes at least every kFlushInterval, so a slow disk never stalls a device,
+// a crash loses at most about a second, and a line cut short is dropped on replay.
 // A write that fails (disk full, file system gone read-only, I/O error) ends the recording of that
 // device, logged once with the reason: what was flushed before stays readable, and the device goes
 // on streaming to clients. Nothing here throws after construction.
 
+#include "report_sink.hpp"
+
+#include "imud/drivers/log_budget.hpp"
 #include "imud/formats/euroc_csv.hpp"
 #include "imud/formats/tum_trajectory.hpp"
 #include "imud/fusion/estimate.hpp"
 #include "imud/fusion/imu_sample.hpp"
 
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace imud::daemon {
@@ -33,6 +41,7 @@ namespace imud::daemon {
 /// A directory name for a device path: letters, digits, '-', '_' and '.' kept, the rest '_'.
 std::string recording_dir_name(const std::string& device_path);
 
+/// One device's files. Not thread-safe: the Recorder's writer thread alone uses it.
 class DeviceRecorder {
  public:
   /// Creates DIR/<device>/; throws std::runtime_error when it cannot, or when a recording is
@@ -53,7 +62,6 @@ class DeviceRecorder {
   const std::string& directory() const { return directory_; }
 
  private:
-  std::mutex mutex_;
   std::string directory_;
   std::string uri_;
   std::unique_ptr<formats::EurocCsvWriter> samples_;
@@ -63,8 +71,66 @@ class DeviceRecorder {
   bool raw_is_hid_text_ = false;          // raw.hidrec: the chunks are written as they come
   std::string raw_name_ = "raw.bin";
 
-  /// Stops recording after a failed write (mutex_ held); `what` and errno say why.
+  /// Stops recording after a failed write; `what` and errno say why.
   void fail(const std::string& what);
+};
+
+/// Every device's recording as one ReportSink. publish() and record_raw() take a lock and push into
+/// a queue bounded in entries (a batch of reports, or one raw chunk); a full queue drops the new
+/// entry and counts it (logged within a LogBudget, the total again at stop()), so the files then
+/// have a gap, never a stalled device. An unpaced replay waits for room instead (wait_for_room),
+/// so a replay is recorded whole. The writer thread writes and flushes; stop() writes what is
+/// queued and closes the files.
+class Recorder final : public ReportSink {
+ public:
+  static constexpr std::size_t kDefaultQueueLimit = 4096;  // entries: at 64 reports a batch, ~40 s at 6 kHz
+  static constexpr auto kFlushInterval = std::chrono::milliseconds(500);
+
+  /// One DeviceRecorder per device (device_paths and uris are parallel); throws as DeviceRecorder.
+  Recorder(const std::string& dir, const std::vector<std::string>& device_paths, const std::vector<std::string>& uris,
+           std::size_t queue_limit = kDefaultQueueLimit);
+  ~Recorder() override;  // stop()
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  void start() override;
+  void set_device(std::size_t device, const DeviceInfo& info) override;
+  void publish(std::size_t device, std::shared_ptr<const ReportBatch> batch) override;
+  void record_raw(std::size_t device, std::int64_t receive_ns, std::span<const std::uint8_t> bytes) override;
+  /// Waits while the queue is over half full.
+  bool wait_for_room(std::chrono::steady_clock::time_point deadline, const std::atomic<bool>& stop) override;
+  void stop() override;
+
+  /// Each device's recording directory, parallel to the device paths given.
+  std::vector<std::string> directories() const;
+  /// Entries dropped because the queue was full.
+  std::uint64_t dropped() const;
+  /// Entries waiting for the writer thread.
+  std::size_t queued() const;
+
+ private:
+  struct Entry {
+    std::size_t device = 0;
+    std::shared_ptr<const ReportBatch> reports;  // or, when null, one raw chunk:
+    std::int64_t receive_ns = 0;
+    std::vector<std::uint8_t> raw;
+  };
+  /// Queues `entry` or, when full, counts it dropped.
+  void push(Entry entry);
+  void write_loop();
+  void write(const Entry& entry);
+
+  std::vector<std::unique_ptr<DeviceRecorder>> devices_;  // the writer thread's, once started
+  std::size_t queue_limit_;
+  mutable std::mutex mutex_;
+  std::condition_variable work_cv_;  // the writer waits for entries
+  std::condition_variable room_cv_;  // wait_for_room() waits for the writer
+  std::deque<Entry> queue_;
+  bool stopping_ = false;
+  std::uint64_t dropped_ = 0;
+  LogBudget drop_log_{1, std::chrono::seconds(10)};  // each line has the total so far
+  std::thread writer_;
+  bool stopped_ = false;
 };
 
 }  // namespace imud::daemon

@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace imud::daemon {
@@ -119,7 +120,44 @@ void Server::refuse(asio::ip::tcp::socket& socket) {
                        stats_.clients_refused, drop_log_.not_logged());
 }
 
-void Server::publish(std::size_t device, const ReportBatch& batch) {
+void Server::publish(std::size_t device, std::shared_ptr<const ReportBatch> batch) {
+  in_flight_.fetch_add(batch->size());
+  asio::post(io_, [this, device, batch = std::move(batch)] {
+    in_flight_.fetch_sub(batch->size());
+    deliver(device, *batch);
+    notify_room();
+  });
+}
+
+void Server::set_device(std::size_t device, const DeviceInfo& info) {
+  asio::post(io_, [this, device, info] { announce_device(device, info); });
+}
+
+bool Server::full() const {
+  const std::size_t half_queue = std::max<std::size_t>(options_.client_queue_limit / 2, 1);
+  return in_flight_.load() > kMaxReportsInFlight || backlog_.load() > half_queue;
+}
+
+bool Server::wait_for_room(std::chrono::steady_clock::time_point deadline, const std::atomic<bool>& stop) {
+  if (!full()) return true;
+  std::unique_lock lock(room_mutex_);
+  // Counted before full() is read again under the lock, so a notify_room() after that read takes
+  // the lock (and so comes after the wait began): no wake-up is lost.
+  ++room_waiters_;
+  constexpr auto kStopCheck = std::chrono::milliseconds(100);
+  while (full() && !stop && std::chrono::steady_clock::now() < deadline)
+    room_cv_.wait_until(lock, std::min(deadline, std::chrono::steady_clock::now() + kStopCheck));
+  --room_waiters_;
+  return !full();
+}
+
+void Server::notify_room() {
+  if (room_waiters_.load() == 0 || full()) return;
+  const std::lock_guard lock(room_mutex_);
+  room_cv_.notify_all();
+}
+
+void Server::deliver(std::size_t device, const ReportBatch& batch) {
   if (batch.empty() || !registry_.record(device, batch)) return;
   stats_.reports_in += batch.size();
   if (sessions_.empty()) return;
@@ -138,10 +176,11 @@ void Server::publish(std::size_t device, const ReportBatch& batch) {
 void Server::update_backlog() {
   std::size_t deepest = 0;
   for (const auto& s : sessions_) deepest = std::max(deepest, s->queued());
-  backlog_.store(deepest, std::memory_order_relaxed);
+  const std::size_t before = backlog_.exchange(deepest);
+  if (deepest < before) notify_room();
 }
 
-void Server::set_device(std::size_t device, DeviceInfo info) {
+void Server::announce_device(std::size_t device, DeviceInfo info) {
   if (!registry_.set_device(device, std::move(info))) return;
   const std::vector<std::shared_ptr<ClientSession>> sessions(sessions_.begin(), sessions_.end());
   for (const auto& s : sessions) s->announce_device(registry_.device(device));
@@ -190,6 +229,12 @@ void Server::bad_request(const ClientSession& session, const std::string& error)
 void Server::stop() {
   if (stopped_) return;
   stopped_ = true;
+  const ServerStats& s = stats_;
+  daemon_log()->info(
+      "clients: {} accepted, {} dropped for not reading, {} disconnected, {} refused (too many), {} dropped for "
+      "bad requests, {} bad requests",
+      s.clients_accepted, s.clients_dropped_slow, s.clients_disconnected, s.clients_refused, s.clients_dropped_bad,
+      s.requests_bad);
   for (auto& a : acceptors_) {
     std::error_code ec;
     a->close(ec);

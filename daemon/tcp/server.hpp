@@ -1,6 +1,7 @@
 #pragma once
 // The client protocol server: TCP acceptors and client sessions on one asio event loop.
-// Everything here runs on the event-loop thread; reader threads hand reports over with asio::post.
+// Everything here runs on the event-loop thread, but for the ReportSink calls, which reader threads
+// make: they post the work to the loop.
 // The loop never waits on a client: each client has a bounded queue of outgoing lines, and a client
 // whose queue is full (it stopped reading and its socket buffer filled) is dropped, counted and
 // logged; the others do not notice.
@@ -11,13 +12,16 @@
 #include "listen_address.hpp"
 #include "protocol_session.hpp"
 #include "report.hpp"
+#include "report_sink.hpp"
 
 #include <asio.hpp>
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
@@ -43,7 +47,7 @@ struct ServerOptions {
 
 class ClientSession;
 
-class Server {
+class Server final : public ReportSink {
  public:
   /// Binds every listen address; throws std::runtime_error naming the address on failure.
   Server(asio::io_context& io, ServerOptions options, std::vector<DeviceInfo> devices);
@@ -54,18 +58,30 @@ class Server {
   /// The bound endpoints (with the real port when 0 was asked for).
   std::vector<asio::ip::tcp::endpoint> local_endpoints() const;
 
-  /// One batch of a device's reports: each client gets all the lines it wants from it in one write.
-  void publish(std::size_t device, const ReportBatch& batch);
-  /// A device appeared or went away: remembered for DEVICES, announced to watchers as DEVICE.
-  void set_device(std::size_t device, DeviceInfo info);
-  /// Closes the acceptors and every client.
-  void stop();
+  /// Any thread: posts deliver() to the loop.
+  void publish(std::size_t device, std::shared_ptr<const ReportBatch> batch) override;
+  /// Any thread: posts announce_device() to the loop.
+  void set_device(std::size_t device, const DeviceInfo& info) override;
+  /// Waits while the loop has more than kMaxReportsInFlight reports still to deliver or a client
+  /// queue is over half full, so a client reading at full rate paces an unpaced replay instead of
+  /// being dropped. Woken by the loop as it catches up (no polling); checks `stop` every 100 ms.
+  bool wait_for_room(std::chrono::steady_clock::time_point deadline, const std::atomic<bool>& stop) override;
+  /// Logs the client counts, closes the acceptors and every client. Loop thread, or with the loop
+  /// stopped.
+  void stop() override;
+
+  /// Loop thread: one batch of a device's reports; each client gets all the lines it wants from it
+  /// in one write.
+  void deliver(std::size_t device, const ReportBatch& batch);
+  /// Loop thread: a device appeared or went away: remembered for DEVICES, announced to watchers.
+  void announce_device(std::size_t device, DeviceInfo info);
   const ServerStats& stats() const { return stats_; }
 
-  /// The longest client queue, readable from any thread: a source that is not real time (a replay
-  /// at speed=max) waits while it is long, so a client reading at full rate paces the replay
-  /// instead of being dropped.
+  /// Reports posted by publish() and not yet delivered beyond which wait_for_room() waits.
+  static constexpr std::size_t kMaxReportsInFlight = 256;
+  /// The longest client queue, readable from any thread.
   std::size_t backlog() const { return backlog_.load(std::memory_order_relaxed); }
+  /// After a client queue changed: a new backlog(), and wakes wait_for_room() when it shrank.
   void update_backlog();
 
   // For sessions.
@@ -97,6 +113,13 @@ class Server {
   LogBudget accept_log_;      // accept failures (out of file descriptors)
   bool stopped_ = false;
   std::atomic<std::size_t> backlog_{0};
+  // wait_for_room(): reader threads wait on room_cv_, the loop notifies when it caught up.
+  std::atomic<std::size_t> in_flight_{0};  // reports posted by publish(), not yet delivered
+  std::atomic<int> room_waiters_{0};
+  std::mutex room_mutex_;
+  std::condition_variable room_cv_;
+  bool full() const;
+  void notify_room();
 };
 
 }  // namespace imud::daemon

@@ -175,9 +175,9 @@ void HttpServer::publish(std::size_t device, std::shared_ptr<const ReportBatch> 
   });
 }
 
-void HttpServer::set_device(std::size_t device, DeviceInfo info) {
+void HttpServer::set_device(std::size_t device, const DeviceInfo& info) {
   Impl* impl = impl_.get();
-  net::post(impl->io, [impl, device, info = std::move(info)]() mutable { impl->hub.set_device(device, std::move(info)); });
+  net::post(impl->io, [impl, device, info]() mutable { impl->hub.set_device(device, std::move(info)); });
 }
 
 std::uint64_t HttpServer::batches_dropped() const { return impl_->dropped.load(); }

@@ -8,6 +8,7 @@
 #include "gpsd_protocol.hpp"
 #include "http_options.hpp"
 #include "report.hpp"
+#include "report_sink.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -16,7 +17,7 @@
 
 namespace imud::daemon {
 
-class HttpServer {
+class HttpServer final : public ReportSink {
  public:
   static constexpr std::size_t kMaxBatchesInFlight = 4096;
 
@@ -31,13 +32,13 @@ class HttpServer {
   std::uint16_t port() const;
 
   /// Starts the server's thread.
-  void start();
+  void start() override;
   /// Any thread, never blocks.
-  void publish(std::size_t device, std::shared_ptr<const ReportBatch> batch);
+  void publish(std::size_t device, std::shared_ptr<const ReportBatch> batch) override;
   /// Any thread, never blocks.
-  void set_device(std::size_t device, DeviceInfo info);
+  void set_device(std::size_t device, const DeviceInfo& info) override;
   /// Closes every connection and joins the thread.
-  void stop();
+  void stop() override;
   /// Batches not delivered because the server's loop was too far behind.
   std::uint64_t batches_dropped() const;
 

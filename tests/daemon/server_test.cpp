@@ -77,7 +77,7 @@ TEST(Server, SlowClientIsDroppedOthersKeepReceiving) {
       r.estimate->timestamp_ns = r.sample.timestamp_ns;
       ++published;
     }
-    server.publish(0, batch);
+    server.deliver(0, batch);
     if (server.stats().clients_dropped_slow == 1 && fast_atts > 100) break;
   }
   EXPECT_EQ(server.stats().clients_dropped_slow, 1u);
