@@ -163,14 +163,14 @@ int run_daemon(const DaemonConfig& given) {
     // A source that is not real time goes as fast as the sinks that must not lose its reports take
     // them: at most 2 s per wait, and after a wait that gave up (a client that stopped reading) not
     // again until they have room, so that client fills its queue and is dropped.
-    if (uris[i].param("speed") == "max")
-      to_sinks.wait_for_room = [&sinks, gave_up = false](const std::atomic<bool>& stop) mutable {
-        const auto now = std::chrono::steady_clock::now();
-        const auto deadline = gave_up ? now : now + std::chrono::seconds(2);
-        bool room = true;
-        for (const auto& s : sinks) room = s->wait_for_room(deadline, stop) && room;
-        gave_up = !room;
-      };
+    // (The runner asks only for a source that says it is unpaced, drivers::Pacing.)
+    to_sinks.wait_for_room = [&sinks, gave_up = false](const std::atomic<bool>& stop) mutable {
+      const auto now = std::chrono::steady_clock::now();
+      const auto deadline = gave_up ? now : now + std::chrono::seconds(2);
+      bool room = true;
+      for (const auto& s : sinks) room = s->wait_for_room(deadline, stop) && room;
+      gave_up = !room;
+    };
     const drivers::DeviceUri uri = uris[i];
     runners.push_back(std::make_unique<DeviceRunner>(paths[i], std::move(sources[i]), config.devices[i].tracker,
                                                      std::move(to_sinks), [uri] { return drivers::open_source(uri); }));

@@ -173,6 +173,7 @@ bool DeviceRunner::stream() {
   };
   if (sinks_.on_raw) source_->set_raw_sink(sinks_.on_raw);
   if (source_->connected()) announce(true);
+  const bool unpaced = source_->pacing() == drivers::Pacing::unpaced;
 
   std::uint64_t dropped_logged = 0;
   LogBudget drop_log(1, std::chrono::seconds(1));  // each line has the totals so far
@@ -182,7 +183,7 @@ bool DeviceRunner::stream() {
   std::shared_ptr<ReportBatch> batch;
   try {
     while (!stop_) {
-      if (sinks_.wait_for_room) sinks_.wait_for_room(stop_);
+      if (unpaced && sinks_.wait_for_room) sinks_.wait_for_room(stop_);
       // Block for the first sample, then take whatever else is ready without waiting: a burst of
       // the simulator or a packet of a USB IMU becomes one batch.
       fusion::ImuSample sample;

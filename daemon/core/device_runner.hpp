@@ -25,8 +25,9 @@ struct RunnerSinks {
   /// The samples of one read (what the source had ready at once, at most kMaxBatch), each with the
   /// tracker's estimate when it accepted it. Reader thread.
   std::function<void(std::shared_ptr<const ReportBatch>)> on_reports;
-  /// Only for sources that are not real time: returns when the publisher has room for more
-  /// (it may give up waiting, and then a client that stopped reading gets dropped). Empty: never wait.
+  /// Called before each read of an unpaced source (drivers::Pacing::unpaced), never for the others:
+  /// returns when the publishers have room for more (it may give up waiting, and then a client that
+  /// stopped reading gets dropped). Empty: never wait.
   std::function<void(const std::atomic<bool>& stop)> wait_for_room;
   /// The raw bytes of a byte-stream device (Source::set_raw_sink), for recording. Reader thread.
   drivers::Source::RawSink on_raw;

@@ -8,6 +8,7 @@ imud_add_test_suite(imud_daemon_tests
   protocol_session_test.cpp
   layered_settings_test.cpp
   recorder_test.cpp
+  device_runner_test.cpp
 )
 target_link_libraries(imud_daemon_tests PRIVATE imud_daemon_core)
 imud_glue_code(imud_daemon_tests)

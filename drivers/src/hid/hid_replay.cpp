@@ -17,7 +17,7 @@ HidRecording load(const std::string& uri_text, const std::string& path) {
 }  // namespace
 
 HidReplaySource::HidReplaySource(std::string uri_text, const std::string& path, ReplayOptions options)
-    : uri_(std::move(uri_text)) {
+    : uri_(std::move(uri_text)), pacing_(options.speed ? Pacing::paced : Pacing::unpaced) {
   if (options.loop) throw std::invalid_argument("device '" + uri_ + "': loop=1 is not supported for HID recordings");
   playback_ = std::make_unique<HidPlayback>(load(uri_, path), options.speed);
   HidSourceOptions source_options;

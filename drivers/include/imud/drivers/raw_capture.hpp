@@ -55,6 +55,7 @@ class RawCaptureSource final : public Source {
   ReadStatus read(fusion::ImuSample& sample, std::chrono::milliseconds timeout) override;
   const std::string& uri() const override { return uri_; }
   std::string driver() const override;
+  Pacing pacing() const override { return options_.speed ? Pacing::paced : Pacing::unpaced; }
   /// The device URI the capture was recorded from.
   const std::string& recorded_uri() const { return recorded_uri_; }
   /// Bytes after the last whole record (a capture cut short by a crash); counted, not decoded.

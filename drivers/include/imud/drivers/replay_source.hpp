@@ -37,6 +37,7 @@ class ReplaySource final : public Source {
   ReadStatus read(fusion::ImuSample& sample, std::chrono::milliseconds timeout) override;
   const std::string& uri() const override { return uri_; }
   std::string driver() const override { return "replay"; }
+  Pacing pacing() const override { return options_.speed ? Pacing::paced : Pacing::unpaced; }
 
   /// Lines skipped as malformed so far (all passes).
   std::size_t skipped_lines() const { return skipped_total_; }

@@ -50,6 +50,7 @@ class SimSource final : public Source {
   ReadStatus read(fusion::ImuSample& sample, std::chrono::milliseconds timeout) override;
   const std::string& uri() const override { return uri_; }
   std::string driver() const override { return "sim"; }
+  Pacing pacing() const override { return speed_ ? Pacing::paced : Pacing::unpaced; }
 
   /// The running simulation (true state, for tests and ground truth).
   const sim::Simulation& simulation() const { return *sim_; }

@@ -14,6 +14,14 @@ namespace imud::drivers {
 
 struct StreamDiagnosis;  // stream_diagnosis.hpp
 
+/// How a source's samples come in time, for what may make the reader thread wait (only an
+/// unpaced source may wait for its readers; a device never waits, or its samples would be lost).
+enum class Pacing {
+  live,     // a device: samples come when it makes them
+  paced,    // a replay or the simulator at ?speed=N: samples are due at their (scaled) times
+  unpaced,  // a replay or the simulator at ?speed=max: as fast as they are read
+};
+
 enum class ReadStatus {
   sample,   // `sample` holds a new measurement
   timeout,  // nothing arrived within the timeout; call again
@@ -33,6 +41,8 @@ class Source {
   /// read() then keeps returning timeouts until it is back. The reader thread announces each change
   /// to clients. A source that cannot go away is always connected. Safe to call from any thread.
   virtual bool connected() const { return true; }
+  /// Devices are live; replays and the simulator say how they are paced.
+  virtual Pacing pacing() const { return Pacing::live; }
 
   /// Receives every chunk of bytes a byte-stream device delivers, with the host receive time
   /// (steady clock, ns) the decoder got with it, on the reader thread: what recording writes as a

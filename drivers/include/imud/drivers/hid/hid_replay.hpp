@@ -27,6 +27,7 @@ class HidReplaySource final : public Source {
   const std::string& uri() const override { return uri_; }
   std::string driver() const override { return source_->driver(); }
   bool connected() const override { return source_->connected(); }
+  Pacing pacing() const override { return pacing_; }
   /// Recording a replay writes the reports again (with their receive times).
   void set_raw_sink(RawSink sink) override { source_->set_raw_sink(std::move(sink)); }
 
@@ -37,6 +38,7 @@ class HidReplaySource final : public Source {
   std::unique_ptr<HidPlayback> playback_;
   std::unique_ptr<HidSource> source_;
   bool ended_ = false;
+  Pacing pacing_ = Pacing::paced;
 };
 
 }  // namespace imud::drivers::hid
