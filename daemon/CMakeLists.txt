@@ -25,18 +25,17 @@ add_library(imud_daemon_core
   core/daemon.cpp
 )
 target_include_directories(imud_daemon_core PUBLIC protocol config tcp web mqtt record core)
-# Standalone Asio (Debian libasio-dev) is header-only and has no CMake target.
-target_compile_definitions(imud_daemon_core PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED
-  IMUD_VERSION_STRING="${PROJECT_VERSION}")
+target_compile_definitions(imud_daemon_core PUBLIC IMUD_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(imud_daemon_core
   PUBLIC imud::drivers imud::fusion imud::formats nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus)
 imud_target_defaults(imud_daemon_core)
 imud_glue_code(imud_daemon_core)
-# The live display's web server: Boost.Beast (header-only, Debian libboost-dev) on Boost.Asio, on a
-# loop of its own. The page is served from the source tree unless [http] root/modules say otherwise.
+# One Asio for every event loop: Boost.Asio (header-only, Debian libboost-dev), which the web
+# server's Boost.Beast is built on; the TCP server's header shows it, so it is public. The page is
+# served from the source tree unless [http] root/modules say otherwise.
 find_package(Boost 1.74 REQUIRED)
-target_link_libraries(imud_daemon_core PRIVATE Boost::headers)
+target_link_libraries(imud_daemon_core PUBLIC Boost::headers)
 # The MQTT publisher: libmosquitto (Debian libmosquitto-dev), only inside mqtt_publisher.cpp; GLOBAL
 # because the MQTT tests subscribe with it too.
 pkg_check_modules(libmosquitto REQUIRED IMPORTED_TARGET GLOBAL libmosquitto)

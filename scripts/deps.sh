@@ -12,10 +12,9 @@ IMUD_RUN_PACKAGES=(
   libcli11-dev         # command-line parsing
   libtomlplusplus-dev  # TOML scenario and config files
   nlohmann-json3-dev   # JSON for the client protocol
-  libasio-dev          # event loop and sockets (standalone Asio)
   libserialport-dev    # serial ports
   libhidapi-dev        # USB HID devices
-  libboost-dev         # Boost.Beast: the live display's HTTP and WebSocket server
+  libboost-dev         # Boost.Asio (event loops, sockets) and Boost.Beast (the live display's HTTP and WebSocket server)
   libmosquitto-dev     # MQTT client library: publishing to a broker (--mqtt)
 )
 

@@ -10,7 +10,6 @@
 #include <toml++/impl/version.h>
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
-#include <asio/version.hpp>
 #include <boost/version.hpp>
 #include <nlohmann/json_fwd.hpp>
 
@@ -39,7 +38,6 @@ std::string version_text(std::string_view program) {
       {"toml++", dotted(TOML_LIB_MAJOR, TOML_LIB_MINOR, TOML_LIB_PATCH)},
       {"nlohmann-json",
        dotted(NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR, NLOHMANN_JSON_VERSION_PATCH)},
-      {"Asio", dotted(ASIO_VERSION / 100000, ASIO_VERSION / 100 % 1000, ASIO_VERSION % 100)},
       {"Boost", dotted(BOOST_VERSION / 100000, BOOST_VERSION / 100 % 1000, BOOST_VERSION % 100)},
       {"libserialport", SP_PACKAGE_VERSION_STRING},
       {"hidapi", HID_API_VERSION_STR},

@@ -11,7 +11,8 @@
 #include "imud/drivers/open_source.hpp"
 
 #include <spdlog/spdlog.h>
-#include <asio.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
 
 #include <chrono>
 #include <csignal>
@@ -179,7 +180,7 @@ int run_daemon(const DaemonConfig& given) {
     runners.back()->set_max_batch(config.server.client_queue_limit / 8);
   }
 
-  signals.async_wait([&](std::error_code ec, int signal_number) {
+  signals.async_wait([&](boost::system::error_code ec, int signal_number) {
     if (ec) return;
     daemon_log()->info("{}: shutting down", signal_name(signal_number));
     io.stop();

@@ -3,6 +3,8 @@
 #include "log_text.hpp"
 #include "server.hpp"
 
+#include <boost/asio/buffer.hpp>
+#include <boost/asio/write.hpp>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -58,7 +60,7 @@ ClientSession::ClientSession(Server& server, asio::ip::tcp::socket socket)
       protocol_(server.registry(), server.stats(),
                 ProtocolLimits{server.options().max_request_bytes, server.options().max_bad_requests}),
       serial_(next_serial()) {
-  std::error_code ec;
+  boost::system::error_code ec;
   const auto remote = socket_.remote_endpoint(ec);
   peer_ = ec ? std::string("?") : remote.address().to_string() + ":" + std::to_string(remote.port());
 }
@@ -73,14 +75,14 @@ void ClientSession::start_idle_timer() {
   const auto idle = server_.options().idle_timeout;
   if (idle <= std::chrono::milliseconds::zero()) return;
   idle_timer_.expires_after(idle);
-  idle_timer_.async_wait([self = shared_from_this()](std::error_code ec) {
+  idle_timer_.async_wait([self = shared_from_this()](boost::system::error_code ec) {
     if (ec || self->closed_ || self->protocol_.spoke()) return;
     self->server_.session_closed(self, CloseReason::idle);
   });
 }
 
 void ClientSession::read() {
-  socket_.async_read_some(asio::buffer(read_buffer_), [self = shared_from_this()](std::error_code ec, std::size_t n) {
+  socket_.async_read_some(asio::buffer(read_buffer_), [self = shared_from_this()](boost::system::error_code ec, std::size_t n) {
     if (self->closed_) return;
     if (ec) {
       self->server_.session_closed(self, CloseReason::peer);
@@ -145,7 +147,7 @@ void ClientSession::write_queued() {
   write_buffers_.clear();
   in_flight_ = std::min(queue_.size(), kMaxBuffersPerWrite);
   for (std::size_t i = 0; i < in_flight_; ++i) write_buffers_.push_back(asio::buffer(*queue_[i]));
-  asio::async_write(socket_, write_buffers_, [self = shared_from_this()](std::error_code ec, std::size_t) {
+  asio::async_write(socket_, write_buffers_, [self = shared_from_this()](boost::system::error_code ec, std::size_t) {
     if (self->closed_) return;
     if (ec) {
       self->server_.session_closed(self, CloseReason::peer);
@@ -165,7 +167,7 @@ void ClientSession::close() {
   if (closed_) return;
   closed_ = true;
   idle_timer_.cancel();
-  std::error_code ec;
+  boost::system::error_code ec;
   socket_.shutdown(asio::ip::tcp::socket::shutdown_both, ec);
   socket_.close(ec);
   // The queue stays until the session is destroyed: a pending write may still refer to it.

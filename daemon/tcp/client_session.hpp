@@ -5,7 +5,8 @@
 #include "protocol_session.hpp"
 #include "report.hpp"
 
-#include <asio.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
 
 #include <array>
 #include <deque>
@@ -14,6 +15,8 @@
 #include <vector>
 
 namespace imud::daemon {
+
+namespace asio = boost::asio;
 
 class Server;
 

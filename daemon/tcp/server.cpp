@@ -3,6 +3,7 @@
 #include "client_session.hpp"
 #include "log_text.hpp"
 
+#include <boost/asio/post.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -19,9 +20,9 @@ std::shared_ptr<spdlog::logger> daemon_log() {
 // Out of descriptors, accepting again at once fails again at once: wait this long.
 constexpr auto kAcceptRetry = std::chrono::milliseconds(100);
 
-bool out_of_descriptors(const std::error_code& ec) {
-  return ec == std::errc::too_many_files_open || ec == std::errc::too_many_files_open_in_system ||
-         ec == asio::error::no_buffer_space || ec == std::errc::not_enough_memory;
+bool out_of_descriptors(const boost::system::error_code& ec) {
+  return ec == boost::system::errc::too_many_files_open || ec == boost::system::errc::too_many_files_open_in_system ||
+         ec == asio::error::no_buffer_space || ec == boost::system::errc::not_enough_memory;
 }
 }  // namespace
 
@@ -29,7 +30,7 @@ Server::Server(asio::io_context& io, ServerOptions options, std::vector<DeviceIn
     : io_(io), options_(std::move(options)), registry_(std::move(devices)) {
   asio::ip::tcp::resolver resolver(io_);
   for (const auto& address : options_.listen) {
-    std::error_code ec;
+    boost::system::error_code ec;
     const auto results = resolver.resolve(address.host, std::to_string(address.port),
                                           asio::ip::resolver_base::passive | asio::ip::resolver_base::numeric_service, ec);
     if (ec || results.empty())
@@ -52,7 +53,7 @@ Server::~Server() { stop(); }
 std::vector<asio::ip::tcp::endpoint> Server::local_endpoints() const {
   std::vector<asio::ip::tcp::endpoint> out;
   for (const auto& a : acceptors_) {
-    std::error_code ec;
+    boost::system::error_code ec;
     const auto ep = a->local_endpoint(ec);
     if (!ec) out.push_back(ep);
   }
@@ -60,12 +61,12 @@ std::vector<asio::ip::tcp::endpoint> Server::local_endpoints() const {
 }
 
 void Server::accept(std::size_t index) {
-  acceptors_[index]->async_accept([this, index](std::error_code ec, asio::ip::tcp::socket socket) {
+  acceptors_[index]->async_accept([this, index](boost::system::error_code ec, asio::ip::tcp::socket socket) {
     if (stopped_) return;
     if (!ec && sessions_.size() >= options_.max_clients) {
       refuse(socket);
     } else if (!ec) {
-      std::error_code opt_ec;
+      boost::system::error_code opt_ec;
       socket.set_option(asio::ip::tcp::no_delay(true), opt_ec);
       if (options_.client_send_buffer_bytes > 0)
         socket.set_option(asio::socket_base::send_buffer_size(options_.client_send_buffer_bytes), opt_ec);
@@ -86,7 +87,7 @@ void Server::accept(std::size_t index) {
   });
 }
 
-void Server::accept_later(std::size_t index, const std::error_code& ec) {
+void Server::accept_later(std::size_t index, const boost::system::error_code& ec) {
   std::shared_ptr<ClientSession> oldest_silent;
   for (const auto& s : sessions_)
     if (!s->spoke() && (!oldest_silent || s->serial() < oldest_silent->serial())) oldest_silent = s;
@@ -97,7 +98,7 @@ void Server::accept_later(std::size_t index, const std::error_code& ec) {
                        kAcceptRetry.count(), accept_log_.not_logged());
   if (oldest_silent) session_closed(oldest_silent, CloseReason::idle);
   accept_retry_[index]->expires_after(kAcceptRetry);
-  accept_retry_[index]->async_wait([this, index](std::error_code wait_ec) {
+  accept_retry_[index]->async_wait([this, index](boost::system::error_code wait_ec) {
     if (!wait_ec && !stopped_) accept(index);
   });
 }
@@ -110,7 +111,7 @@ void Server::refuse(asio::ip::tcp::socket& socket) {
       idle_s > 0 ? "; a client that sends no request within " + std::to_string(idle_s) + " s is closed" : "";
   const std::string line = to_line(error_object("too many clients (at most " + std::to_string(options_.max_clients) +
                                                 idle_note + "); try again later"));
-  std::error_code ec;
+  boost::system::error_code ec;
   socket.non_blocking(true, ec);
   socket.write_some(asio::buffer(line), ec);
   socket.shutdown(asio::ip::tcp::socket::shutdown_both, ec);
@@ -236,7 +237,7 @@ void Server::stop() {
       s.clients_accepted, s.clients_dropped_slow, s.clients_disconnected, s.clients_refused, s.clients_dropped_bad,
       s.requests_bad);
   for (auto& a : acceptors_) {
-    std::error_code ec;
+    boost::system::error_code ec;
     a->close(ec);
   }
   for (auto& t : accept_retry_) t->cancel();

@@ -14,7 +14,9 @@
 #include "report.hpp"
 #include "report_sink.hpp"
 
-#include <asio.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -28,6 +30,9 @@
 #include <vector>
 
 namespace imud::daemon {
+
+// Boost.Asio, the one Beast (the web server) is built on.
+namespace asio = boost::asio;
 
 struct ServerOptions {
   std::vector<ListenAddress> listen{ListenAddress{}};
@@ -96,7 +101,7 @@ class Server final : public ReportSink {
   void refuse(asio::ip::tcp::socket& socket);
   /// Out of file descriptors: closes the oldest client that never sent a request, and accepts
   /// again after a pause instead of at once (the pending connection would fail the same way).
-  void accept_later(std::size_t acceptor_index, const std::error_code& ec);
+  void accept_later(std::size_t acceptor_index, const boost::system::error_code& ec);
 
   asio::io_context& io_;
   ServerOptions options_;
