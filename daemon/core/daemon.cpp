@@ -92,7 +92,7 @@ int run_daemon(const DaemonConfig& given) {
   // Check everything that is a mistake in the configuration before anything starts, so it fails at
   // once: bad URIs and parameters (std::invalid_argument), bad tracker settings, simulator scenario
   // files, recordings already there. A device that merely is not there (yet) does not stop imud:
-  // its runner logs why and keeps trying to open it (DeviceRunner, RetryPolicy).
+  // its runner logs why and keeps trying to open it (DeviceRunner, Backoff).
   std::vector<std::unique_ptr<drivers::Source>> sources;
   std::vector<drivers::DeviceUri> uris;
   std::vector<DeviceInfo> infos;

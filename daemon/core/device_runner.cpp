@@ -80,7 +80,7 @@ std::int64_t SessionTimeline::map(std::int64_t device_ns, std::int64_t steady_ns
 
 DeviceRunner::DeviceRunner(std::string path, std::unique_ptr<drivers::Source> source,
                            const fusion::TrackerConfig& tracker, RunnerSinks sinks, SourceFactory reopen,
-                           RetryPolicy retry)
+                           Backoff retry)
     : path_(std::move(path)),
       source_(std::move(source)),
       tracker_config_(tracker),
@@ -106,14 +106,14 @@ void DeviceRunner::sleep_unless_stopped(std::chrono::milliseconds d) {
         kReadTimeout, until - std::chrono::steady_clock::now()));
 }
 
-bool DeviceRunner::open_with_retry(std::chrono::milliseconds& backoff) {
+bool DeviceRunner::open_with_retry() {
   std::string last_error;
   std::uint64_t failures = 0;
   while (!stop_) {
     try {
       source_ = reopen_();
       if (failures > 0) device_log()->info("{}: opened after {} failed attempts", path_, failures);
-      backoff = retry_.initial;
+      retry_.reset();
       return true;
     } catch (const std::exception& e) {
       ++failures;
@@ -126,21 +126,19 @@ bool DeviceRunner::open_with_retry(std::chrono::milliseconds& backoff) {
         device_log()->debug("{}: still cannot open: {}", path_, e.what());
       }
     }
-    sleep_unless_stopped(backoff);
-    backoff = std::min(backoff * 2, retry_.max);
+    sleep_unless_stopped(retry_.next());
   }
   return false;
 }
 
 void DeviceRunner::run() {
-  auto backoff = retry_.initial;
   while (!stop_) {
-    if (!source_ && !(reopen_ && open_with_retry(backoff))) break;
+    if (!source_ && !(reopen_ && open_with_retry())) break;
     const bool ended = stream();
     if (ended || !reopen_) break;
     // The device went away (a read threw): announced as gone; open it again after a pause.
     source_.reset();
-    sleep_unless_stopped(backoff);
+    sleep_unless_stopped(retry_.next());
   }
   finished_ = true;
 }

@@ -5,6 +5,7 @@
 #include "gpsd_protocol.hpp"
 #include "report.hpp"
 
+#include "imud/drivers/backoff.hpp"
 #include "imud/drivers/source.hpp"
 #include "imud/fusion/tracker.hpp"
 
@@ -87,12 +88,6 @@ class SessionTimeline {
 /// Opens the device; throws when it cannot (not there yet, unplugged, no permission).
 using SourceFactory = std::function<std::unique_ptr<drivers::Source>()>;
 
-/// How long to wait before trying to open a device again: `initial`, doubling up to `max`.
-struct RetryPolicy {
-  std::chrono::milliseconds initial{500};
-  std::chrono::milliseconds max{8000};
-};
-
 class DeviceRunner {
  public:
   /// At most this many samples per batch, so a source that is never idle (a replay at speed=max)
@@ -100,12 +95,12 @@ class DeviceRunner {
   static constexpr std::size_t kMaxBatch = 64;
 
   /// `source` is the device opened already, or null when it could not be opened yet. Either way the
-  /// runner calls `reopen` (with RetryPolicy's backoff) whenever it has no source: at start when
+  /// runner calls `reopen` (waiting as `retry` says between attempts) whenever it has no source: at start when
   /// `source` is null, and after a read threw (the device went away). A source that ends
   /// (ReadStatus::end) is finished for good and is not reopened. An empty `reopen`: never retry.
   DeviceRunner(std::string path, std::unique_ptr<drivers::Source> source,
                const fusion::TrackerConfig& tracker, RunnerSinks sinks, SourceFactory reopen = {},
-               RetryPolicy retry = {});
+               Backoff retry = Backoff());
   ~DeviceRunner();
   DeviceRunner(const DeviceRunner&) = delete;
   DeviceRunner& operator=(const DeviceRunner&) = delete;
@@ -125,7 +120,7 @@ class DeviceRunner {
   /// each time back it gets a fresh tracker, as a reopened device does.
   bool stream();
   /// Opens the source, waiting between attempts; false when told to stop first.
-  bool open_with_retry(std::chrono::milliseconds& backoff);
+  bool open_with_retry();
   /// Sleeps up to `d`, waking early when told to stop.
   void sleep_unless_stopped(std::chrono::milliseconds d);
 
@@ -134,7 +129,7 @@ class DeviceRunner {
   fusion::TrackerConfig tracker_config_;
   RunnerSinks sinks_;
   SourceFactory reopen_;
-  RetryPolicy retry_;
+  Backoff retry_;
   std::size_t max_batch_ = kMaxBatch;
   SessionTimeline timeline_;  // across reconnects, so it lives here and not in stream()
   std::atomic<bool> stop_{false};

@@ -1,5 +1,6 @@
 #include "mqtt_publisher.hpp"
 
+#include "imud/drivers/backoff.hpp"
 #include "imud/drivers/log_budget.hpp"
 #include "mqtt_outbox.hpp"
 #include "mqtt_topics.hpp"
@@ -12,6 +13,7 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
@@ -234,14 +236,12 @@ struct MqttPublisher::Impl {
   }
 
   void net_loop() {
-    const auto initial = std::chrono::duration<double>(options.retry_initial_s);
-    const auto max = std::chrono::duration<double>(options.retry_max_s);
-    auto backoff = initial;
+    const auto ms = [](double s) { return std::chrono::milliseconds(std::llround(s * 1000.0)); };
+    Backoff backoff(ms(options.retry_initial_s), ms(options.retry_max_s));
     bool first = true;
     const auto wait_backoff = [&] {
       std::unique_lock lock(wait_mutex);
-      net_cv.wait_for(lock, backoff, [&] { return stop_net.load(); });
-      backoff = std::min(backoff * 2, max);
+      net_cv.wait_for(lock, backoff.next(), [&] { return stop_net.load(); });
     };
     const auto stop_deadline = [&] { return Clock::now() + kStopFlushBudget; };
     std::optional<Clock::time_point> give_up_at;
@@ -250,7 +250,7 @@ struct MqttPublisher::Impl {
         if (!give_up_at) give_up_at = stop_deadline();
         if (mosquitto_socket(mosq) < 0 || Clock::now() > *give_up_at) break;
       }
-      if (reset_backoff.exchange(false)) backoff = initial;
+      if (reset_backoff.exchange(false)) backoff.reset();
       if (mosquitto_socket(mosq) < 0) {
         if (stop_net) break;
         const int rc = first ? mosquitto_connect_async(mosq, options.broker.host.c_str(), options.broker.port,

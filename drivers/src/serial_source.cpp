@@ -60,7 +60,7 @@ SerialSourceOptions parse_serial_options(const DeviceUri& uri) {
 }
 
 SerialSource::SerialSource(std::string uri_text, SerialSourceOptions options, Opener opener)
-    : uri_(std::move(uri_text)), options_(std::move(options)), opener_(std::move(opener)), backoff_(options_.first_backoff) {
+    : uri_(std::move(uri_text)), options_(std::move(options)), opener_(std::move(opener)), backoff_(options_.first_backoff, options_.max_backoff) {
   if (options_.protocol) {
     decoder_ = make_sample_decoder(*options_.protocol, options_.protocol_options);
     protocol_ = static_cast<int>(*options_.protocol);
@@ -80,13 +80,12 @@ void SerialSource::try_open(std::chrono::steady_clock::time_point now) {
     if (e.what() != last_error_) serial_log()->warn("{}: {}; retrying (up to every {} s)", uri_, e.what(),
                                                     std::chrono::duration<double>(options_.max_backoff).count());
     last_error_ = e.what();
-    next_attempt_ = now + backoff_;
-    backoff_ = std::min(backoff_ * 2, options_.max_backoff);
+    next_attempt_ = now + backoff_.next();
     return;
   }
   serial_log()->info("{}: {} open{}", uri_, options_.path, opens_ > 0 ? " again" : "");
   last_error_.clear();
-  backoff_ = options_.first_backoff;
+  backoff_.reset();
   ++opens_;
   connected_ = true;
   if (decoder_ && options_.protocol) decoder_->reset();
@@ -132,8 +131,8 @@ void SerialSource::lost(const std::string& why) {
   transport_.reset();
   connected_ = false;
   last_error_.clear();
-  backoff_ = options_.first_backoff;
-  next_attempt_ = std::chrono::steady_clock::now() + backoff_;
+  backoff_.reset();
+  next_attempt_ = std::chrono::steady_clock::now() + backoff_.first();
 }
 
 bool SerialSource::pop_sample(fusion::ImuSample& sample) {

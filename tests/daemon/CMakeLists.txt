@@ -5,6 +5,7 @@ imud_add_test_suite(imud_daemon_tests
   server_test.cpp
   session_timeline_test.cpp
   log_budget_test.cpp
+  backoff_test.cpp
   protocol_session_test.cpp
   layered_settings_test.cpp
   recorder_test.cpp

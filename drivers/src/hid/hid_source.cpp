@@ -45,7 +45,7 @@ HidSourceOptions parse_hid_options(const DeviceUri& uri) {
 }
 
 HidSource::HidSource(std::string uri_text, HidSourceOptions options, Opener opener)
-    : uri_(std::move(uri_text)), options_(std::move(options)), opener_(std::move(opener)), backoff_(options_.first_backoff) {}
+    : uri_(std::move(uri_text)), options_(std::move(options)), opener_(std::move(opener)), backoff_(options_.first_backoff, options_.max_backoff) {}
 
 std::string HidSource::driver() const {
   const HidDriver* d = driver_.load();
@@ -65,8 +65,7 @@ void HidSource::open_failed(const std::string& why, std::chrono::steady_clock::t
   last_error_ = why;
   device_.reset();
   decoder_.reset();
-  next_attempt_ = now + backoff_;
-  backoff_ = std::min(backoff_ * 2, options_.max_backoff);
+  next_attempt_ = now + backoff_.next();
 }
 
 void HidSource::try_open(std::chrono::steady_clock::time_point now) {
@@ -107,7 +106,7 @@ void HidSource::try_open(std::chrono::steady_clock::time_point now) {
   }
   driver_ = driver;
   last_error_.clear();
-  backoff_ = options_.first_backoff;
+  backoff_.reset();
   ++opens_;
   connected_ = true;
 }
@@ -123,8 +122,8 @@ void HidSource::lost(const std::string& why) {
   decoder_.reset();
   connected_ = false;
   last_error_.clear();
-  backoff_ = options_.first_backoff;
-  next_attempt_ = std::chrono::steady_clock::now() + backoff_;
+  backoff_.reset();
+  next_attempt_ = std::chrono::steady_clock::now() + backoff_.first();
 }
 
 void HidSource::count(DecodeError e) {

@@ -14,6 +14,7 @@
 // Bytes but no samples for a few seconds after an open: logged once (a warning with the
 // StreamDiagnosis) and kept in no_samples() until samples come.
 
+#include "imud/drivers/backoff.hpp"
 #include "imud/drivers/device_uri.hpp"
 #include "imud/drivers/log_budget.hpp"
 #include "imud/drivers/protocol.hpp"
@@ -36,8 +37,8 @@ struct SerialSourceOptions {
   SerialSettings settings;
   std::optional<Protocol> protocol;  // nullopt: auto
   ProtocolOptions protocol_options;
-  std::chrono::milliseconds first_backoff{100};
-  std::chrono::milliseconds max_backoff{5000};
+  std::chrono::milliseconds first_backoff{Backoff::kDefaultFirst};
+  std::chrono::milliseconds max_backoff{Backoff::kDefaultMax};
 };
 
 /// Reads baud, protocol and the protocol options; rejects unknown parameters. Throws
@@ -83,7 +84,7 @@ class SerialSource final : public Source {
   std::atomic<bool> connected_{false};
   RawSink raw_sink_;
   std::atomic<std::uint64_t> opens_{0};
-  std::chrono::milliseconds backoff_;
+  Backoff backoff_;
   std::chrono::steady_clock::time_point next_attempt_{};
   std::string last_error_;
   std::uint64_t last_reported_errors_ = 0;

@@ -11,6 +11,7 @@
 // With a raw sink (recording), everything the device delivers goes to it as the text of a HID
 // recording (hid_recording.hpp), which `replay:` plays back through this same loop.
 
+#include "imud/drivers/backoff.hpp"
 #include "imud/drivers/device_uri.hpp"
 #include "imud/drivers/log_budget.hpp"
 #include "imud/drivers/hid/hid_device.hpp"
@@ -33,8 +34,8 @@ namespace imud::drivers::hid {
 struct HidSourceOptions {
   HidTarget target;
   std::optional<std::string> decoder;  // a HidDriver name; nullopt: whichever claims the device
-  std::chrono::milliseconds first_backoff{100};
-  std::chrono::milliseconds max_backoff{5000};
+  std::chrono::milliseconds first_backoff{Backoff::kDefaultFirst};
+  std::chrono::milliseconds max_backoff{Backoff::kDefaultMax};
 };
 
 /// Reads the target and ?decoder=; rejects unknown parameters and decoders. Throws
@@ -86,7 +87,7 @@ class HidSource final : public Source {
   std::atomic<const HidDriver*> driver_{nullptr};  // driver() may be called from other threads
   std::atomic<bool> connected_{false};
   std::atomic<std::uint64_t> opens_{0};
-  std::chrono::milliseconds backoff_;
+  Backoff backoff_;
   std::chrono::steady_clock::time_point next_attempt_{};
   std::string last_error_;
   mutable std::mutex counters_mutex_;
