@@ -6,7 +6,7 @@
 #include "http_options.hpp"
 #include "listen_address.hpp"
 #include "mqtt_options.hpp"
-#include "server.hpp"
+#include "server_options.hpp"
 
 #include "imud/fusion/tracker.hpp"
 

@@ -9,10 +9,10 @@
 #include "device_registry.hpp"
 #include "gpsd_protocol.hpp"
 #include "imud/drivers/log_budget.hpp"
-#include "listen_address.hpp"
 #include "protocol_session.hpp"
 #include "report.hpp"
 #include "report_sink.hpp"
+#include "server_options.hpp"
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -33,22 +33,6 @@ namespace imud::daemon {
 
 // Boost.Asio, the one Beast (the web server) is built on.
 namespace asio = boost::asio;
-
-struct ServerOptions {
-  std::vector<ListenAddress> listen{ListenAddress{}};
-  std::size_t client_queue_limit = 1024;     // outgoing lines per client before it is dropped
-  int client_send_buffer_bytes = 128 * 1024;  // SO_SNDBUF per client socket; 0 = kernel default
-  /// Clients at once; one more is told so (ERROR) and closed. Each costs a socket, its buffers and
-  /// a share of the loop, so an unbounded number is a way to starve everyone.
-  std::size_t max_clients = 64;
-  std::size_t max_request_bytes = kMaxRequestLength;
-  /// Bad requests in a row before a client is disconnected (see ProtocolLimits).
-  int max_bad_requests = kDefaultMaxBadRequests;
-  /// A client that has sent no request this long after connecting is closed (0: never), so that
-  /// sockets held open without a word cannot keep the max_clients slots from everyone else.
-  std::chrono::milliseconds idle_timeout{std::chrono::seconds(60)};
-};
-
 
 class ClientSession;
 
