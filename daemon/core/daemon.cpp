@@ -14,6 +14,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <memory>
@@ -158,9 +159,10 @@ int run_daemon(const DaemonConfig& given) {
     to_sinks.on_reports = [&sinks, i](std::shared_ptr<const ReportBatch> batch) {
       for (const auto& s : sinks) s->publish(i, batch);
     };
-    to_sinks.on_raw = [&sinks, i](std::int64_t receive_ns, std::span<const std::uint8_t> bytes) {
-      for (const auto& s : sinks) s->record_raw(i, receive_ns, bytes);
-    };
+    if (std::any_of(sinks.begin(), sinks.end(), [](const auto& s) { return s->wants_raw(); }))
+      to_sinks.on_raw = [&sinks, i](std::int64_t receive_ns, std::span<const std::uint8_t> bytes) {
+        for (const auto& s : sinks) s->record_raw(i, receive_ns, bytes);
+      };
     // A source that is not real time goes as fast as the sinks that must not lose its reports take
     // them: at most 2 s per wait, and after a wait that gave up (a client that stopped reading) not
     // again until they have room, so that client fills its queue and is dropped.

@@ -26,8 +26,11 @@ class ReportSink {
   virtual void set_device(std::size_t device, const DeviceInfo& info) = 0;
   /// One batch of a device's reports. Any thread.
   virtual void publish(std::size_t device, std::shared_ptr<const ReportBatch> batch) = 0;
+  /// True for a sink that wants record_raw() (the recorder): only then do the sources hand over
+  /// their raw bytes, which costs a HID source the text of a recording.
+  virtual bool wants_raw() const { return false; }
   /// The raw bytes of a byte-stream device (drivers::Source::RawSink); valid only during the call.
-  /// Any thread. Only the recorder wants them.
+  /// Any thread.
   virtual void record_raw(std::size_t device, std::int64_t receive_ns, std::span<const std::uint8_t> bytes) {
     (void)device, (void)receive_ns, (void)bytes;
   }

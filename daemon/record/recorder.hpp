@@ -96,6 +96,7 @@ class Recorder final : public ReportSink {
   void start() override;
   void set_device(std::size_t device, const DeviceInfo& info) override;
   void publish(std::size_t device, std::shared_ptr<const ReportBatch> batch) override;
+  bool wants_raw() const override { return true; }
   void record_raw(std::size_t device, std::int64_t receive_ns, std::span<const std::uint8_t> bytes) override;
   /// Waits while the queue is over half full.
   bool wait_for_room(std::chrono::steady_clock::time_point deadline, const std::atomic<bool>& stop) override;

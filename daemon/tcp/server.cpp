@@ -230,12 +230,12 @@ void Server::bad_request(const ClientSession& session, const std::string& error)
 void Server::stop() {
   if (stopped_) return;
   stopped_ = true;
-  const ServerStats& s = stats_;
+  const ServerStats& st = stats_;
   daemon_log()->info(
       "clients: {} accepted, {} dropped for not reading, {} disconnected, {} refused (too many), {} dropped for "
       "bad requests, {} bad requests",
-      s.clients_accepted, s.clients_dropped_slow, s.clients_disconnected, s.clients_refused, s.clients_dropped_bad,
-      s.requests_bad);
+      st.clients_accepted, st.clients_dropped_slow, st.clients_disconnected, st.clients_refused,
+      st.clients_dropped_bad, st.requests_bad);
   for (auto& a : acceptors_) {
     boost::system::error_code ec;
     a->close(ec);
