@@ -120,7 +120,7 @@ bool DeviceRunner::open_with_retry() {
       // One clear error per distinct reason; the retries themselves only at debug level.
       if (e.what() != last_error) {
         device_log()->error("{}: cannot open: {}; retrying (every {} s at most)", path_, e.what(),
-                            std::chrono::duration<double>(retry_.max).count());
+                            std::chrono::duration<double>(retry_.max()).count());
         last_error = e.what();
       } else {
         device_log()->debug("{}: still cannot open: {}", path_, e.what());
