@@ -83,7 +83,9 @@ class DeviceRecorder {
 /// queued and closes the files.
 class Recorder final : public ReportSink {
  public:
-  static constexpr std::size_t kDefaultQueueLimit = 4096;  // entries: at 64 reports a batch, ~40 s at 6 kHz
+  // Entries: a live device's batch is one read (a few samples), so seconds of a slow disk; an
+  // unpaced replay (64 reports a batch) waits at half of it, which bounds its memory to ~10 MB.
+  static constexpr std::size_t kDefaultQueueLimit = 1024;
   static constexpr auto kFlushInterval = std::chrono::milliseconds(500);
 
   /// One DeviceRecorder per device (device_paths and uris are parallel); throws as DeviceRecorder.
