@@ -3,8 +3,10 @@
 #include "client_session.hpp"
 #include "log_text.hpp"
 
+#include <boost/asio/post.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace imud::daemon {
@@ -18,9 +20,9 @@ std::shared_ptr<spdlog::logger> daemon_log() {
 // Out of descriptors, accepting again at once fails again at once: wait this long.
 constexpr auto kAcceptRetry = std::chrono::milliseconds(100);
 
-bool out_of_descriptors(const std::error_code& ec) {
-  return ec == std::errc::too_many_files_open || ec == std::errc::too_many_files_open_in_system ||
-         ec == asio::error::no_buffer_space || ec == std::errc::not_enough_memory;
+bool out_of_descriptors(const boost::system::error_code& ec) {
+  return ec == boost::system::errc::too_many_files_open || ec == boost::system::errc::too_many_files_open_in_system ||
+         ec == asio::error::no_buffer_space || ec == boost::system::errc::not_enough_memory;
 }
 }  // namespace
 
@@ -28,7 +30,7 @@ Server::Server(asio::io_context& io, ServerOptions options, std::vector<DeviceIn
     : io_(io), options_(std::move(options)), registry_(std::move(devices)) {
   asio::ip::tcp::resolver resolver(io_);
   for (const auto& address : options_.listen) {
-    std::error_code ec;
+    boost::system::error_code ec;
     const auto results = resolver.resolve(address.host, std::to_string(address.port),
                                           asio::ip::resolver_base::passive | asio::ip::resolver_base::numeric_service, ec);
     if (ec || results.empty())
@@ -51,7 +53,7 @@ Server::~Server() { stop(); }
 std::vector<asio::ip::tcp::endpoint> Server::local_endpoints() const {
   std::vector<asio::ip::tcp::endpoint> out;
   for (const auto& a : acceptors_) {
-    std::error_code ec;
+    boost::system::error_code ec;
     const auto ep = a->local_endpoint(ec);
     if (!ec) out.push_back(ep);
   }
@@ -59,12 +61,12 @@ std::vector<asio::ip::tcp::endpoint> Server::local_endpoints() const {
 }
 
 void Server::accept(std::size_t index) {
-  acceptors_[index]->async_accept([this, index](std::error_code ec, asio::ip::tcp::socket socket) {
+  acceptors_[index]->async_accept([this, index](boost::system::error_code ec, asio::ip::tcp::socket socket) {
     if (stopped_) return;
     if (!ec && sessions_.size() >= options_.max_clients) {
       refuse(socket);
     } else if (!ec) {
-      std::error_code opt_ec;
+      boost::system::error_code opt_ec;
       socket.set_option(asio::ip::tcp::no_delay(true), opt_ec);
       if (options_.client_send_buffer_bytes > 0)
         socket.set_option(asio::socket_base::send_buffer_size(options_.client_send_buffer_bytes), opt_ec);
@@ -85,7 +87,7 @@ void Server::accept(std::size_t index) {
   });
 }
 
-void Server::accept_later(std::size_t index, const std::error_code& ec) {
+void Server::accept_later(std::size_t index, const boost::system::error_code& ec) {
   std::shared_ptr<ClientSession> oldest_silent;
   for (const auto& s : sessions_)
     if (!s->spoke() && (!oldest_silent || s->serial() < oldest_silent->serial())) oldest_silent = s;
@@ -96,7 +98,7 @@ void Server::accept_later(std::size_t index, const std::error_code& ec) {
                        kAcceptRetry.count(), accept_log_.not_logged());
   if (oldest_silent) session_closed(oldest_silent, CloseReason::idle);
   accept_retry_[index]->expires_after(kAcceptRetry);
-  accept_retry_[index]->async_wait([this, index](std::error_code wait_ec) {
+  accept_retry_[index]->async_wait([this, index](boost::system::error_code wait_ec) {
     if (!wait_ec && !stopped_) accept(index);
   });
 }
@@ -109,7 +111,7 @@ void Server::refuse(asio::ip::tcp::socket& socket) {
       idle_s > 0 ? "; a client that sends no request within " + std::to_string(idle_s) + " s is closed" : "";
   const std::string line = to_line(error_object("too many clients (at most " + std::to_string(options_.max_clients) +
                                                 idle_note + "); try again later"));
-  std::error_code ec;
+  boost::system::error_code ec;
   socket.non_blocking(true, ec);
   socket.write_some(asio::buffer(line), ec);
   socket.shutdown(asio::ip::tcp::socket::shutdown_both, ec);
@@ -119,7 +121,44 @@ void Server::refuse(asio::ip::tcp::socket& socket) {
                        stats_.clients_refused, drop_log_.not_logged());
 }
 
-void Server::publish(std::size_t device, const ReportBatch& batch) {
+void Server::publish(std::size_t device, std::shared_ptr<const ReportBatch> batch) {
+  in_flight_.fetch_add(batch->size());
+  asio::post(io_, [this, device, batch = std::move(batch)] {
+    in_flight_.fetch_sub(batch->size());
+    deliver(device, *batch);
+    notify_room();
+  });
+}
+
+void Server::set_device(std::size_t device, const DeviceInfo& info) {
+  asio::post(io_, [this, device, info] { announce_device(device, info); });
+}
+
+bool Server::full() const {
+  const std::size_t half_queue = std::max<std::size_t>(options_.client_queue_limit / 2, 1);
+  return in_flight_.load() > kMaxReportsInFlight || backlog_.load() > half_queue;
+}
+
+bool Server::wait_for_room(std::chrono::steady_clock::time_point deadline, const std::atomic<bool>& stop) {
+  if (!full()) return true;
+  std::unique_lock lock(room_mutex_);
+  // Counted before full() is read again under the lock, so a notify_room() after that read takes
+  // the lock (and so comes after the wait began): no wake-up is lost.
+  ++room_waiters_;
+  constexpr auto kStopCheck = std::chrono::milliseconds(100);
+  while (full() && !stop && std::chrono::steady_clock::now() < deadline)
+    room_cv_.wait_until(lock, std::min(deadline, std::chrono::steady_clock::now() + kStopCheck));
+  --room_waiters_;
+  return !full();
+}
+
+void Server::notify_room() {
+  if (room_waiters_.load() == 0 || full()) return;
+  const std::lock_guard lock(room_mutex_);
+  room_cv_.notify_all();
+}
+
+void Server::deliver(std::size_t device, const ReportBatch& batch) {
   if (batch.empty() || !registry_.record(device, batch)) return;
   stats_.reports_in += batch.size();
   if (sessions_.empty()) return;
@@ -138,10 +177,11 @@ void Server::publish(std::size_t device, const ReportBatch& batch) {
 void Server::update_backlog() {
   std::size_t deepest = 0;
   for (const auto& s : sessions_) deepest = std::max(deepest, s->queued());
-  backlog_.store(deepest, std::memory_order_relaxed);
+  const std::size_t before = backlog_.exchange(deepest);
+  if (deepest < before) notify_room();
 }
 
-void Server::set_device(std::size_t device, DeviceInfo info) {
+void Server::announce_device(std::size_t device, DeviceInfo info) {
   if (!registry_.set_device(device, std::move(info))) return;
   const std::vector<std::shared_ptr<ClientSession>> sessions(sessions_.begin(), sessions_.end());
   for (const auto& s : sessions) s->announce_device(registry_.device(device));
@@ -190,8 +230,14 @@ void Server::bad_request(const ClientSession& session, const std::string& error)
 void Server::stop() {
   if (stopped_) return;
   stopped_ = true;
+  const ServerStats& st = stats_;
+  daemon_log()->info(
+      "clients: {} accepted, {} dropped for not reading, {} disconnected, {} refused (too many), {} dropped for "
+      "bad requests, {} bad requests",
+      st.clients_accepted, st.clients_dropped_slow, st.clients_disconnected, st.clients_refused,
+      st.clients_dropped_bad, st.requests_bad);
   for (auto& a : acceptors_) {
-    std::error_code ec;
+    boost::system::error_code ec;
     a->close(ec);
   }
   for (auto& t : accept_retry_) t->cancel();

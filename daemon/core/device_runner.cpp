@@ -80,7 +80,7 @@ std::int64_t SessionTimeline::map(std::int64_t device_ns, std::int64_t steady_ns
 
 DeviceRunner::DeviceRunner(std::string path, std::unique_ptr<drivers::Source> source,
                            const fusion::TrackerConfig& tracker, RunnerSinks sinks, SourceFactory reopen,
-                           RetryPolicy retry)
+                           Backoff retry)
     : path_(std::move(path)),
       source_(std::move(source)),
       tracker_config_(tracker),
@@ -106,41 +106,39 @@ void DeviceRunner::sleep_unless_stopped(std::chrono::milliseconds d) {
         kReadTimeout, until - std::chrono::steady_clock::now()));
 }
 
-bool DeviceRunner::open_with_retry(std::chrono::milliseconds& backoff) {
+bool DeviceRunner::open_with_retry() {
   std::string last_error;
   std::uint64_t failures = 0;
   while (!stop_) {
     try {
       source_ = reopen_();
       if (failures > 0) device_log()->info("{}: opened after {} failed attempts", path_, failures);
-      backoff = retry_.initial;
+      retry_.reset();
       return true;
     } catch (const std::exception& e) {
       ++failures;
       // One clear error per distinct reason; the retries themselves only at debug level.
       if (e.what() != last_error) {
         device_log()->error("{}: cannot open: {}; retrying (every {} s at most)", path_, e.what(),
-                            std::chrono::duration<double>(retry_.max).count());
+                            std::chrono::duration<double>(retry_.max()).count());
         last_error = e.what();
       } else {
         device_log()->debug("{}: still cannot open: {}", path_, e.what());
       }
     }
-    sleep_unless_stopped(backoff);
-    backoff = std::min(backoff * 2, retry_.max);
+    sleep_unless_stopped(retry_.next());
   }
   return false;
 }
 
 void DeviceRunner::run() {
-  auto backoff = retry_.initial;
   while (!stop_) {
-    if (!source_ && !(reopen_ && open_with_retry(backoff))) break;
+    if (!source_ && !(reopen_ && open_with_retry())) break;
     const bool ended = stream();
     if (ended || !reopen_) break;
     // The device went away (a read threw): announced as gone; open it again after a pause.
     source_.reset();
-    sleep_unless_stopped(backoff);
+    sleep_unless_stopped(retry_.next());
   }
   finished_ = true;
 }
@@ -173,6 +171,7 @@ bool DeviceRunner::stream() {
   };
   if (sinks_.on_raw) source_->set_raw_sink(sinks_.on_raw);
   if (source_->connected()) announce(true);
+  const bool unpaced = source_->pacing() == drivers::Pacing::unpaced;
 
   std::uint64_t dropped_logged = 0;
   LogBudget drop_log(1, std::chrono::seconds(1));  // each line has the totals so far
@@ -182,7 +181,7 @@ bool DeviceRunner::stream() {
   std::shared_ptr<ReportBatch> batch;
   try {
     while (!stop_) {
-      if (sinks_.wait_for_room) sinks_.wait_for_room(stop_);
+      if (unpaced && sinks_.wait_for_room) sinks_.wait_for_room(stop_);
       // Block for the first sample, then take whatever else is ready without waiting: a burst of
       // the simulator or a packet of a USB IMU becomes one batch.
       fusion::ImuSample sample;
