@@ -1,3 +1,10 @@
+# The layered filter's settings table (names, units, ranges; fusion only): a library of its own so
+# the configuration file, imuctl and the Python package (python/) read the one table.
+add_library(imud_layered_settings STATIC lib/layered_settings.cpp)
+target_include_directories(imud_layered_settings PUBLIC lib)
+target_link_libraries(imud_layered_settings PUBLIC imud::fusion)
+imud_target_defaults(imud_layered_settings)
+
 # The daemon's internals as a library, so the tests link the same code the binary runs.
 add_library(imud_daemon_core
   lib/gpsd_protocol.cpp
@@ -7,7 +14,6 @@ add_library(imud_daemon_core
   lib/client_session.cpp
   lib/server.cpp
   lib/config.cpp
-  lib/layered_settings.cpp
   lib/recorder.cpp
   lib/device_runner.cpp
   lib/daemon.cpp
@@ -27,7 +33,7 @@ target_include_directories(imud_daemon_core PUBLIC lib)
 target_compile_definitions(imud_daemon_core PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED
   IMUD_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(imud_daemon_core
-  PUBLIC imud::drivers imud::fusion imud::formats nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
+  PUBLIC imud_layered_settings imud::drivers imud::fusion imud::formats nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus)
 imud_target_defaults(imud_daemon_core)
 imud_glue_code(imud_daemon_core)
