@@ -6,6 +6,7 @@ add_library(imud_formats
   src/text_file_writer.cpp
   src/valid_range.cpp
   src/regular_file.cpp
+  src/time_ranges.cpp
 )
 add_library(imud::formats ALIAS imud_formats)
 target_include_directories(imud_formats PUBLIC include)

@@ -3,8 +3,7 @@
 #include "option_range.hpp"
 
 #include "imud/formats/format_error.hpp"
-#include "imud/formats/line_reader.hpp"
-#include "imud/formats/number_text.hpp"
+#include "imud/formats/time_ranges.hpp"
 #include "imud/formats/tum_trajectory.hpp"
 #include "imud/fusion/metrics.hpp"
 
@@ -28,24 +27,6 @@ struct EvalOptions {
   double tolerance_ms = 1.0;
 };
 
-/// Movement ranges: "start_ns,end_ns" per line, inclusive; '#' comments.
-std::vector<fusion::TimeRange> read_ranges(const std::string& path) {
-  formats::LineReader lines(path);
-  std::vector<fusion::TimeRange> ranges;
-  std::string_view line;
-  while (lines.next(line)) {
-    if (line.empty() || line.front() == '#') continue;
-    std::string_view f[2];
-    const auto n = formats::split_fields(line, ',', f, 2);
-    const auto start = n == 2 ? formats::parse_int64(f[0]) : std::nullopt;
-    const auto end = n == 2 ? formats::parse_int64(f[1]) : std::nullopt;
-    if (!start || !end || *end < *start)
-      throw formats::FormatError(path, lines.line_number(), "expected 'start_ns,end_ns' with start <= end");
-    ranges.push_back({*start, *end});
-  }
-  return ranges;
-}
-
 std::vector<fusion::StampedOrientation> to_stamped(const std::vector<formats::TumPose>& poses) {
   std::vector<fusion::StampedOrientation> out;
   out.reserve(poses.size());
@@ -68,7 +49,7 @@ int run_eval(const EvalOptions& o) {
   const auto estimate = to_stamped(read_tum(o.estimate));
   const auto truth = to_stamped(read_tum(o.truth));
   std::vector<fusion::TimeRange> ranges;
-  if (!o.movement.empty()) ranges = read_ranges(o.movement);
+  if (!o.movement.empty()) ranges = formats::read_time_ranges(o.movement);
   const auto tolerance_ns = static_cast<std::int64_t>(std::llround(o.tolerance_ms * 1e6));
   const fusion::TrajectoryErrors r = fusion::compare_trajectories(estimate, truth, ranges, tolerance_ns);
 
