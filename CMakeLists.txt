@@ -40,6 +40,8 @@ if(IMUD_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(fuzz)
 endif()
+# After enable_testing(): python/ adds its pytest run to ctest.
+include(cmake/python.cmake)
 
 if(IMUD_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -1,0 +1,184 @@
+// _imud.fuse: the tracker (the code imud and `imuctl fuse` run) over numpy arrays, one estimate per
+// row; and _imud.tracker_loop_seconds, the same loop on samples prepared in C++, for the benchmark.
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "filter_state_adapter.hpp"
+#include "settings_adapter.hpp"
+
+#include "imud/fusion/tracker.hpp"
+
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+namespace py = pybind11;
+
+namespace imud::python {
+
+namespace {
+
+/// The arrays of one fuse call, checked: gyr (N, 3); acc and mag (N, 3) or absent; a timestamp per
+/// row, given or k·dt.
+class Inputs {
+ public:
+  Inputs(py::handle gyr, py::handle acc, py::handle mag, py::handle timestamps_ns, py::handle dt_s)
+      : gyr_(rows(gyr, 3, "gyr")), n_(gyr_.shape(0)) {
+    if (!acc.is_none()) acc_ = same_length(rows(acc, 3, "acc"), "acc");
+    if (!mag.is_none()) mag_ = same_length(rows(mag, 3, "mag"), "mag");
+    const double* g = gyr_.data();
+    for (ssize i = 0; i < 3 * n_; ++i)
+      if (!std::isfinite(g[i]))
+        throw py::value_error("gyr[" + std::to_string(i / 3) + "] is not finite: every row needs a rate " +
+                              "(acc and mag rows may be nan: no reading)");
+    if (timestamps_ns.is_none() == dt_s.is_none())
+      throw py::value_error("give either dt (seconds between rows) or timestamps_ns (one per row)");
+    if (!timestamps_ns.is_none()) {
+      Int64Array t = Int64Array::ensure(timestamps_ns);
+      if (!t || t.ndim() != 1 || t.shape(0) != n_)
+        throw py::value_error("timestamps_ns must be integers of shape (" + std::to_string(n_) + ",)" +
+                              (t ? ", not " + shape_text(t) : std::string()));
+      t_ = t;
+    } else {
+      const double dt = py::cast<double>(dt_s);
+      if (!(dt > 0.0 && dt <= 3600.0)) throw py::value_error("dt must be > 0 and <= 3600 s");
+      dt_s_ = dt;
+    }
+  }
+
+  ssize size() const { return n_; }
+
+  void sample(ssize i, fusion::ImuSample& s) const {
+    s.timestamp_ns = t_ ? t_->data()[i] : std::llround(static_cast<double>(i) * dt_s_ * 1e9);
+    const double* g = gyr_.data() + 3 * i;
+    s.gyro_rad_s = {g[0], g[1], g[2]};
+    // nan readings go to the tracker as they are, as the CSV reader passes them: its input guard
+    // counts them and treats them as absent.
+    if (acc_) s.accel_m_s2 = Eigen::Vector3d(acc_->data() + 3 * i);
+    if (mag_) s.mag_uT = Eigen::Vector3d(mag_->data() + 3 * i);
+  }
+
+ private:
+  DoubleArray same_length(DoubleArray a, const char* name) const {
+    if (a.shape(0) != n_)
+      throw py::value_error(std::string(name) + " has " + std::to_string(a.shape(0)) + " rows, gyr " +
+                            std::to_string(n_));
+    return a;
+  }
+
+  DoubleArray gyr_;
+  ssize n_;
+  std::optional<DoubleArray> acc_;
+  std::optional<DoubleArray> mag_;
+  std::optional<Int64Array> t_;
+  double dt_s_ = 0.0;
+};
+
+py::dict counters_dict(const fusion::TrackerCounters& c) {
+  py::dict d;
+  d["samples_in"] = c.samples_in;
+  d["samples_accepted"] = c.samples_accepted;
+  d["dropped_nonfinite_gyro"] = c.dropped_nonfinite_gyro;
+  d["dropped_implausible_gyro"] = c.dropped_implausible_gyro;
+  d["dropped_duplicate_time"] = c.dropped_duplicate_time;
+  d["dropped_backward_time"] = c.dropped_backward_time;
+  d["accel_nonfinite"] = c.accel_nonfinite;
+  d["mag_nonfinite"] = c.mag_nonfinite;
+  d["accel_implausible"] = c.accel_implausible;
+  d["mag_implausible"] = c.mag_implausible;
+  d["gaps"] = c.gaps;
+  d["gyro_saturated"] = c.gyro_saturated;
+  d["accel_saturated"] = c.accel_saturated;
+  d["mag_saturated"] = c.mag_saturated;
+  d["accel_rejected"] = c.accel_rejected;
+  d["mag_disturbed"] = c.mag_disturbed;
+  d["rest_samples"] = c.rest_samples;
+  return d;
+}
+
+py::dict fuse(py::handle gyr, py::handle acc, py::handle mag, py::handle timestamps_ns, py::handle dt_s,
+              const std::string& filter, const py::dict& settings) {
+  const Inputs in(gyr, acc, mag, timestamps_ns, dt_s);
+  fusion::Tracker tracker(tracker_config(filter, settings));
+  const ssize n = in.size();
+  DoubleArray quat({n, ssize{4}});
+  DoubleArray bias({n, ssize{3}});
+  py::array_t<std::uint32_t> status(n);
+  py::array_t<bool> accepted(n);
+  double* q_out = quat.mutable_data();
+  double* b_out = bias.mutable_data();
+  std::uint32_t* s_out = status.mutable_data();
+  bool* a_out = accepted.mutable_data();
+  {
+    py::gil_scoped_release unlocked;  // the arrays are held above; nothing here touches Python
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    fusion::ImuSample sample;
+    for (ssize i = 0; i < n; ++i) {
+      in.sample(i, sample);
+      const auto e = tracker.update(sample);
+      a_out[i] = e.has_value();
+      if (!e) {
+        for (int k = 0; k < 4; ++k) q_out[4 * i + k] = nan;
+        for (int k = 0; k < 3; ++k) b_out[3 * i + k] = nan;
+        s_out[i] = 0;
+        continue;
+      }
+      const fusion::Quat& q = e->q_world_body;
+      q_out[4 * i] = q.w();
+      q_out[4 * i + 1] = q.x();
+      q_out[4 * i + 2] = q.y();
+      q_out[4 * i + 3] = q.z();
+      for (int k = 0; k < 3; ++k) b_out[3 * i + k] = e->gyro_bias_rad_s(k);
+      s_out[i] = e->status;
+    }
+  }
+  py::dict result;
+  result["quat"] = quat;
+  result["bias"] = bias;
+  result["status"] = status;
+  result["accepted"] = accepted;
+  result["counters"] = counters_dict(tracker.counters());
+  result["state"] = filter_state(tracker.filter());
+  return result;
+}
+
+/// Seconds the tracker takes over the rows, prepared as ImuSamples first (not timed), each
+/// orientation kept as a C++ caller would keep it: the C++ loop that imud.fuse's cost is measured
+/// against.
+double tracker_loop_seconds(py::handle gyr, py::handle acc, py::handle mag, py::handle timestamps_ns,
+                            py::handle dt_s, const std::string& filter, const py::dict& settings) {
+  const Inputs in(gyr, acc, mag, timestamps_ns, dt_s);
+  fusion::Tracker tracker(tracker_config(filter, settings));
+  std::vector<fusion::ImuSample> samples(static_cast<std::size_t>(in.size()));
+  for (ssize i = 0; i < in.size(); ++i) in.sample(i, samples[static_cast<std::size_t>(i)]);
+  std::vector<fusion::Quat> out(samples.size());
+  py::gil_scoped_release unlocked;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    if (const auto e = tracker.update(samples[i])) out[i] = e->q_world_body;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void bind_fuse(py::module_& m) {
+  // The status bits of every estimate (fusion/estimate.hpp), as the wire protocol publishes them.
+  m.attr("STATUS_INITIALIZING") = static_cast<std::uint32_t>(fusion::kStatusInitializing);
+  m.attr("STATUS_AT_REST") = static_cast<std::uint32_t>(fusion::kStatusAtRest);
+  m.attr("STATUS_ACCEL_REJECTED") = static_cast<std::uint32_t>(fusion::kStatusAccelRejected);
+  m.attr("STATUS_MAG_DISTURBED") = static_cast<std::uint32_t>(fusion::kStatusMagDisturbed);
+  m.attr("STATUS_GAP") = static_cast<std::uint32_t>(fusion::kStatusGap);
+  m.attr("STATUS_SATURATED") = static_cast<std::uint32_t>(fusion::kStatusSaturated);
+  m.attr("STATUS_CLOCK_RESTART") = static_cast<std::uint32_t>(fusion::kStatusClockRestart);
+  m.def("filter_names", &fusion::known_filter_names);
+  m.def("fuse", &fuse, py::arg("gyr"), py::arg("acc"), py::arg("mag"), py::arg("timestamps_ns"), py::arg("dt"),
+        py::arg("filter"), py::arg("settings"));
+  m.def("tracker_loop_seconds", &tracker_loop_seconds, py::arg("gyr"), py::arg("acc"), py::arg("mag"),
+        py::arg("timestamps_ns"), py::arg("dt"), py::arg("filter"), py::arg("settings"));
+}
+
+}  // namespace imud::python

@@ -1,0 +1,21 @@
+#pragma once
+// Python settings → the tracker's configuration, through the tables the configuration file reads
+// (daemon/lib/layered_settings.hpp for [device.layered]; fusion's set_latency and set_gap_threshold
+// for the device's latency_s and gap_threshold_s), so a setting has one name, unit, range and
+// error message everywhere. The only place the package touches those parameters: a change of the
+// C++ parameter tables is an edit here.
+
+#include "imud/fusion/tracker.hpp"
+
+#include <pybind11/pybind11.h>
+
+#include <string>
+
+namespace imud::python {
+
+/// `settings`: flat names ("accel_tau_s", "bias.motion_sigma_rad_s", "latency_s") to values.
+/// ValueError with the configuration file's message ("accel_tau_s: must be > 0") for an unknown
+/// name, a value of the wrong type or out of range, or an unknown filter.
+fusion::TrackerConfig tracker_config(const std::string& filter, const pybind11::dict& settings);
+
+}  // namespace imud::python
