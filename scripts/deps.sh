@@ -29,6 +29,8 @@ IMUD_TEST_PACKAGES=(
   mosquitto            # MQTT broker the MQTT tests start on a loopback port of their own
   openssl              # the MQTT TLS test makes its certificates
   man-db groff-base    # man -l: the man pages' check (tests/man)
+  pybind11-dev python3-dev python3-numpy  # the Python package imud (python/, IMUD_PYTHON)
+  python3-pytest python3-scipy            # its tests (scipy's Rotation checks the rotation library)
 )
 
 # imud_install_packages PKG...: apt-get installs those of them that are missing.
