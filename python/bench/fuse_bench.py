@@ -5,7 +5,9 @@
 
 imud.fuse is timed from numpy arrays in to the FuseResult out (argument checks, the tracker, the
 output arrays). The C++ loop is the same tracker over the same rows prepared as ImuSamples in C++
-beforehand, keeping each orientation, timed in C++. Both are the best of --repeat runs. A trial
+beforehand, keeping each orientation, timed in C++. Both count the CPU time of the calling thread
+(time.thread_time, CLOCK_THREAD_CPUTIME_ID), not wall time, which on a shared machine includes the
+waits for a core; the two alternate, --repeat runs each, and the best of each is reported. A trial
 shorter than --min-samples rows is repeated end to end (time shifted on) until it is that long.
 Use an optimized build (RelWithDebInfo or Release) for numbers.
 """
@@ -33,15 +35,11 @@ def tile(d, min_samples):
     return out
 
 
-def best_of(repeat, run):
-    return min(run() for _ in range(repeat))
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("trial", help="an IMU CSV file, e.g. <build>/broad/07_undisturbed_fast_rotation_B.imu.csv")
     parser.add_argument("--min-samples", type=int, default=100_000)
-    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--repeat", type=int, default=10)
     parser.add_argument("--filter", default="layered", choices=imud.filter_names())
     args = parser.parse_args()
 
@@ -50,16 +48,17 @@ def main():
     args_in = (d["gyr"], d["acc"], d["mag"])
 
     def python_fuse():
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         imud.fuse(*args_in, timestamps_ns=d["timestamps_ns"], filter=args.filter)
-        return time.perf_counter() - t0
+        return time.thread_time() - t0
 
     def cxx_loop():
         return _imud.tracker_loop_seconds(*args_in, d["timestamps_ns"], None, args.filter, {})
 
-    py_s = best_of(args.repeat, python_fuse)
-    cxx_s = best_of(args.repeat, cxx_loop)
-    print(f"{args.trial}: {n} samples, filter {args.filter}, best of {args.repeat}")
+    runs = [(python_fuse(), cxx_loop()) for _ in range(args.repeat)]
+    py_s = min(r[0] for r in runs)
+    cxx_s = min(r[1] for r in runs)
+    print(f"{args.trial}: {n} samples, filter {args.filter}, CPU time, best of {args.repeat}")
     print(f"imud.fuse      {py_s:.4f} s  {n / py_s:,.0f} samples/s")
     print(f"C++ loop       {cxx_s:.4f} s  {n / cxx_s:,.0f} samples/s")
     print(f"overhead       {100 * (py_s / cxx_s - 1):+.1f} %")

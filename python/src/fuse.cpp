@@ -9,8 +9,8 @@
 
 #include <pybind11/stl.h>
 
-#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -146,21 +146,34 @@ py::dict fuse(py::handle gyr, py::handle acc, py::handle mag, py::handle timesta
   return result;
 }
 
-/// Seconds the tracker takes over the rows, prepared as ImuSamples first (not timed), each
-/// orientation kept as a C++ caller would keep it: the C++ loop that imud.fuse's cost is measured
-/// against.
+/// CPU seconds of this thread (not wall time: on a shared machine that counts the waits for a core).
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// CPU seconds the tracker takes over the rows, prepared as ImuSamples first (not timed), keeping
+/// what imud.fuse returns per sample (orientation, bias, status) in memory allocated inside the
+/// timed loop as fuse's output arrays are: the C++ loop that imud.fuse's cost is measured against.
 double tracker_loop_seconds(py::handle gyr, py::handle acc, py::handle mag, py::handle timestamps_ns,
                             py::handle dt_s, const std::string& filter, const py::dict& settings) {
   const Inputs in(gyr, acc, mag, timestamps_ns, dt_s);
   fusion::Tracker tracker(tracker_config(filter, settings));
   std::vector<fusion::ImuSample> samples(static_cast<std::size_t>(in.size()));
   for (ssize i = 0; i < in.size(); ++i) in.sample(i, samples[static_cast<std::size_t>(i)]);
-  std::vector<fusion::Quat> out(samples.size());
+  struct Row {
+    fusion::Quat q_world_body;
+    fusion::Vec3 gyro_bias_rad_s;
+    std::uint32_t status;
+  };
   py::gil_scoped_release unlocked;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (std::size_t i = 0; i < samples.size(); ++i)
-    if (const auto e = tracker.update(samples[i])) out[i] = e->q_world_body;
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double t0 = thread_cpu_s();
+  std::vector<Row> out;
+  out.reserve(samples.size());
+  for (const auto& sample : samples)
+    if (const auto e = tracker.update(sample)) out.push_back({e->q_world_body, e->gyro_bias_rad_s, e->status});
+  return thread_cpu_s() - t0;
 }
 
 }  // namespace
