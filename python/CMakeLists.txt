@@ -53,6 +53,7 @@ if(IMUD_BUILD_TESTS)
   add_test(NAME python_pytest
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;IMUD_IMUCTL=$<TARGET_FILE:imuctl>;IMUD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    # No __pycache__ in the source tree (the tests are read from there).
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_BINARY_DIR}/python;IMUD_IMUCTL=$<TARGET_FILE:imuctl>;IMUD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     LABELS python)
 endif()
