@@ -1,3 +1,10 @@
+# The layered filter's settings table (names, units, ranges; fusion only): a library of its own so
+# the configuration file, imuctl and the Python package (python/) read the one table.
+add_library(imud_layered_settings STATIC config/layered_settings.cpp)
+target_include_directories(imud_layered_settings PUBLIC config)
+target_link_libraries(imud_layered_settings PUBLIC imud::fusion)
+imud_target_defaults(imud_layered_settings)
+
 # The daemon's internals as a library, so the tests link the same code the binary runs.
 # Folders by concern, each including only those listed before it: protocol/ (the client protocol,
 # transport-free), config/ (settings and their ranges), the publishers tcp/, web/, mqtt/ and
@@ -8,7 +15,6 @@ add_library(imud_daemon_core
   protocol/protocol_session.cpp
   config/listen_address.cpp
   config/config.cpp
-  config/layered_settings.cpp
   config/mqtt_options.cpp
   tcp/client_session.cpp
   tcp/server.cpp
@@ -27,7 +33,7 @@ add_library(imud_daemon_core
 target_include_directories(imud_daemon_core PUBLIC protocol config tcp web mqtt record core)
 target_compile_definitions(imud_daemon_core PUBLIC IMUD_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(imud_daemon_core
-  PUBLIC imud::drivers imud::fusion imud::formats nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
+  PUBLIC imud_layered_settings imud::drivers imud::fusion imud::formats nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus)
 imud_target_defaults(imud_daemon_core)
 imud_glue_code(imud_daemon_core)
