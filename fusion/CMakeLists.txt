@@ -13,6 +13,7 @@ add_library(imud_fusion
   src/mag_disturbance.cpp
   src/layered_filter.cpp
   src/tracker.cpp
+  src/offline_smoother.cpp
   src/metrics.cpp
 )
 add_library(imud::fusion ALIAS imud_fusion)

@@ -11,6 +11,7 @@
 #include "imud/formats/format_error.hpp"
 #include "imud/formats/number_text.hpp"
 #include "imud/formats/tum_trajectory.hpp"
+#include "imud/fusion/offline_smoother.hpp"
 #include "imud/fusion/tracker.hpp"
 
 #include <CLI/CLI.hpp>
@@ -23,6 +24,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace imud::imuctl {
 namespace {
@@ -37,6 +39,7 @@ struct FuseOptions {
   std::optional<double> gap_threshold_s;  // nullopt: learnt from the stream
   bool skip_bad_lines = false;
   bool ignore_mag = false;
+  bool offline = false;
   std::optional<double> accel_gain;
   std::optional<double> mag_gain;
   std::optional<double> integral_gain;
@@ -81,6 +84,10 @@ int run_fuse(const FuseOptions& o) {
     return 2;
   }
   config.axis_remap = *remap;
+  if (o.init != "auto" && o.offline) {
+    logger()->error("--init does not apply to --offline (the forward pass starts from the backward pass's estimate)");
+    return 2;
+  }
   if (o.init != "auto") {
     const auto q = parse_wxyz(o.init);
     if (!q) {
@@ -136,7 +143,22 @@ int run_fuse(const FuseOptions& o) {
                             formats::TumPrecision::nine_decimals);
   fusion::ImuSample sample;
   std::uint64_t written = 0;
-  while (next(sample)) {
+  fusion::TrackerCounters offline_counters;
+  if (o.offline) {
+    // The whole recording first: the smoother estimates every sample from both sides of it.
+    std::vector<fusion::ImuSample> samples;
+    while (next(sample)) {
+      if (o.ignore_mag) sample.mag_uT.reset();
+      samples.push_back(sample);
+    }
+    fusion::OfflineParams offline;
+    offline.tracker = config;
+    offline_counters = fusion::smooth_offline(samples, offline, [&](const fusion::Estimate& e) {
+      writer.write(formats::TumPose{e.timestamp_ns, Eigen::Vector3d::Zero(), e.q_world_body});
+      ++written;
+    });
+  }
+  while (!o.offline && next(sample)) {
     if (o.ignore_mag) sample.mag_uT.reset();
     const auto estimate = tracker.update(sample);
     if (!estimate) continue;
@@ -149,8 +171,8 @@ int run_fuse(const FuseOptions& o) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const fusion::TrackerCounters& c = tracker.counters();
-  std::printf("filter %s, integrator %s\n", o.filter.c_str(), o.integrator.c_str());
+  const fusion::TrackerCounters& c = o.offline ? offline_counters : tracker.counters();
+  std::printf("filter %s%s, integrator %s\n", o.filter.c_str(), o.offline ? " (offline)" : "", o.integrator.c_str());
   std::printf("samples read %llu, estimates written %llu, dropped %llu (nonfinite gyro %llu, "
               "implausible gyro %llu, duplicate time %llu, backward time %llu)\n",
               static_cast<unsigned long long>(c.samples_in), static_cast<unsigned long long>(written),
@@ -229,6 +251,9 @@ void add_fuse_command(CLI::App& app) {
                   "intervals, at least 0.1");
   cmd->add_flag("--skip-bad-lines", opts->skip_bad_lines, "skip and count malformed lines instead of failing");
   cmd->add_flag("--ignore-mag", opts->ignore_mag, "do not use the magnetometer columns (6D)");
+  cmd->add_flag("--offline", opts->offline,
+                "smooth: read the whole file, then estimate every sample from the samples before and "
+                "after it (a backward and a forward pass of the filter, combined)");
   cmd->add_option("--accel-gain", opts->accel_gain, "complementary: gravity gain [1/s]")
       ->check(in_range(daemon::ranges::kGainPerS));
   cmd->add_option("--mag-gain", opts->mag_gain, "complementary: heading gain [1/s]")

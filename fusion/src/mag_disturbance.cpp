@@ -14,6 +14,11 @@ void MagDisturbanceDetector::reset() {
   state_ = MagDisturbanceState{};
   // Start with a full budget spent: until a reference exists the field is used at reduced gain.
   state_.rejected_s = params_.max_rejection_s;
+  if (params_.initial_reference && params_.initial_reference->norm_uT > 0.0) {
+    state_.reference_norm_uT = params_.initial_reference->norm_uT;
+    state_.reference_sin_dip = params_.initial_reference->sin_dip;
+    state_.rejected_s = 0.0;
+  }
 }
 
 bool MagDisturbanceDetector::consistent(double norm_ref, double sin_dip_ref) const {

@@ -17,8 +17,15 @@
 // This is the disturbance logic published with VQF (Laidig and Seel 2023), in imud's own form.
 
 #include <cstdint>
+#include <optional>
 
 namespace imud::fusion {
+
+/// A reference field: its norm and the sine of its dip (positive down).
+struct FieldReference {
+  double norm_uT = 0.0;
+  double sin_dip = 0.0;
+};
 
 struct MagDisturbanceParams {
   /// Low-pass of norm and dip before the tests [s]; default 0.05.
@@ -44,6 +51,10 @@ struct MagDisturbanceParams {
   double max_rejection_s = 60.0;
   /// Gain divisor past the budget, and refill rate of the budget; default 2.
   double rejection_factor = 2.0;
+  /// A reference known beforehand (the offline smoother's backward pass starts at the end of a
+  /// recording with the field the start of it showed): the detector starts with it, with a full
+  /// rejection budget, instead of learning the first one. nullopt (default): learnt.
+  std::optional<FieldReference> initial_reference;
 };
 
 struct MagDisturbanceState {

@@ -1,0 +1,67 @@
+#pragma once
+// Offline smoothing: the orientation at every sample of a whole recording, estimated from the
+// samples before and after it.
+//
+// Two passes of the tracker (the same stages and filter as online), then one combination:
+//  1. Backward: the recording in reverse (time mirrored, gyro negated; for interval-mean samples each
+//     reading moves to the sample that starts its interval, so it is again the mean over the
+//     interval that ends there). It starts cold at the recording's end and has learnt bias, tilt
+//     and heading by its start. Per sample it keeps q_world_body and its own uncertainty.
+//  2. Forward: starts from the backward pass's orientation and gyro bias at the first sample (so it
+//     starts converged and in the same heading frame, which matters in 6D) and runs as online.
+//  3. Per sample the two orientations are combined in the world frame, tilt (rotation about
+//     horizontal axes) and heading (about the vertical) each weighted by the inverse of its pass's
+//     variance: q = exp(w ∘ log(q_b ⊗ q_f⁻¹)) ⊗ q_f, w = P_f / (P_f + P_b) per axis group.
+//
+// The variance of each pass is a scalar per layer, in units of that layer's steady-state variance,
+// from the filter's time constant τ (accel_tau_s for tilt, mag_tau_s for heading): while the layer
+// corrects, dP/dt = (2/τ)(1 − P); while it cannot (accelerometer rejected or missing; field
+// disturbed, missing or silent for kMagSilence_s), dP/dt = 2/τ, the same drift without the
+// correction. A pass starts at initial_variance and is set back to it after a gap. This is what
+// decides, with both sides known, how long a magnetic disturbance or an accelerometer outage lasts
+// and which side of it to trust: the pass that comes out of clean data is weighted, the one that
+// rode the disturbance on its gyro is not. Static and kinetic accelerations, the low-passes' lag and
+// the bias's slow drift come out of the two passes with opposite signs and cancel in the mean.
+//
+// Memory: the backward pass's result, 48 bytes per accepted sample, beside the caller's samples.
+// Time: two tracker passes and one log and exp per sample.
+
+#include "imud/fusion/estimate.hpp"
+#include "imud/fusion/imu_sample.hpp"
+#include "imud/fusion/tracker.hpp"
+#include "imud/fusion/tracker_counters.hpp"
+
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace imud::fusion {
+
+struct OfflineParams {
+  /// Stages and filter of both passes (filter, layered settings, remap, rest, gaps, ranges).
+  /// initial_q_world_body is not used: the forward pass starts from the backward pass's estimate.
+  /// layered.output_lead_s is applied once, to the combined orientation.
+  TrackerConfig tracker;
+  /// Variance of a pass at its cold start and after a gap, in units of the steady-state variance
+  /// of each layer [1]; default 100 (a start from one accelerometer and field reading, before the
+  /// bias is known, is off by about ten times the steady-state error); range >= 1.
+  double initial_variance = 100.0;
+};
+
+/// The settings' error ("initial_variance must be >= 1", the tracker's), or nullopt when valid.
+std::optional<std::string> offline_params_error(const OfflineParams& params);
+
+/// Smooths `samples` (in the order recorded, as the online tracker reads them) and hands `sink`
+/// one estimate per sample the tracker accepts, in time order, with the forward pass's rate, bias
+/// and status. Returns the forward pass's counters (what was dropped and why). Throws
+/// std::invalid_argument for invalid params.
+TrackerCounters smooth_offline(std::span<const ImuSample> samples, const OfflineParams& params,
+                               const std::function<void(const Estimate&)>& sink);
+
+/// The same, collected.
+std::vector<Estimate> smooth_offline(std::span<const ImuSample> samples, const OfflineParams& params,
+                                     TrackerCounters* counters = nullptr);
+
+}  // namespace imud::fusion

@@ -1,0 +1,299 @@
+#include "imud/fusion/offline_smoother.hpp"
+
+#include "imud/fusion/input_guard.hpp"
+#include "imud/fusion/integrators.hpp"
+#include "imud/fusion/layered_filter.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace imud::fusion {
+
+namespace {
+
+/// Time constants of the tilt and heading corrections of the configured filter [s]; infinite for
+/// a layer that never corrects (the gyro filter).
+struct LayerTaus {
+  double tilt_s;
+  double heading_s;
+};
+
+LayerTaus layer_taus(const TrackerConfig& c) {
+  constexpr double kNever = 1e9;
+  if (c.filter == "layered") return {c.layered.accel_tau_s, c.layered.mag_tau_s};
+  if (c.filter == "complementary") {
+    const ComplementaryParams& p = c.complementary;
+    return {p.accel_gain_per_s > 0.0 ? 1.0 / p.accel_gain_per_s : kNever,
+            p.mag_gain_per_s > 0.0 ? 1.0 / p.mag_gain_per_s : kNever};
+  }
+  return {kNever, kNever};
+}
+
+/// One layer's variance in units of its steady-state variance (offline_smoother.hpp): decays to 1
+/// while the layer corrects, grows by 2/τ per second while it cannot.
+class LayerVariance {
+ public:
+  LayerVariance(double tau_s, double initial) : tau_s_(tau_s), initial_(initial), p_(initial) {}
+
+  void restart() { p_ = initial_; }
+  void set(double p) { p_ = p; }
+  double value() const { return p_; }
+
+  void step(double dt_s, bool corrected) {
+    if (!(dt_s > 0.0)) return;
+    if (dt_s != cached_dt_s_) {
+      cached_dt_s_ = dt_s;
+      decay_ = std::exp(-2.0 * dt_s / tau_s_);
+      growth_ = 2.0 * dt_s / tau_s_;
+    }
+    p_ = corrected ? 1.0 + (p_ - 1.0) * decay_ : p_ + growth_;
+  }
+
+ private:
+  double tau_s_;
+  double initial_;
+  double p_;
+  double cached_dt_s_ = -1.0;
+  double decay_ = 1.0;
+  double growth_ = 0.0;
+};
+
+/// What one pass's layers did at a sample: bits of PassFlags.
+enum PassFlags : std::uint8_t {
+  kTiltCorrected = 1u << 0,     // an accelerometer reading was used
+  kFieldUsable = 1u << 1,       // a field reading within kMagSilence_s, the detector undisturbed
+  kRestart = 1u << 2,           // a gap: the pass starts over
+  kHasAccel = 1u << 3,          // the estimate carries the sample's accelerometer
+  kHasMag = 1u << 4,            // and its magnetometer
+};
+
+/// The flags of one estimate; `last_mag_ns` is the pass's state (time of its last field reading,
+/// or INT64_MIN).
+std::uint8_t pass_flags(const Estimate& e, std::int64_t& last_mag_ns) {
+  constexpr std::int64_t kSilence_ns = static_cast<std::int64_t>(kMagSilence_s * 1e9);
+  std::uint8_t f = 0;
+  if (e.status & kStatusGap) {
+    last_mag_ns = INT64_MIN;
+    f |= kRestart;
+  }
+  if (e.accel_m_s2) f |= kHasAccel;
+  if (e.mag_uT) {
+    f |= kHasMag;
+    last_mag_ns = e.timestamp_ns;
+  }
+  if (e.accel_m_s2 && !(e.status & kStatusAccelRejected)) f |= kTiltCorrected;
+  const bool recent = last_mag_ns != INT64_MIN && std::abs(e.timestamp_ns - last_mag_ns) < kSilence_ns;
+  if (recent && !(e.status & kStatusMagDisturbed)) f |= kFieldUsable;
+  return f;
+}
+
+/// Both layers of one pass. The heading layer counts as correcting only where both passes trust
+/// the field: a disturbance one side detects and the other misses is a disturbance.
+class PassVariance {
+ public:
+  PassVariance(const LayerTaus& taus, double initial)
+      : tilt_(taus.tilt_s, initial), heading_(taus.heading_s, initial) {}
+
+  void step(std::uint8_t own, std::uint8_t other, double dt_s) {
+    if (own & kRestart) {
+      tilt_.restart();
+      heading_.restart();
+      return;
+    }
+    tilt_.step(dt_s, own & kTiltCorrected);
+    heading_.step(dt_s, (own & kFieldUsable) && (other & kFieldUsable));
+  }
+  LayerVariance& tilt() { return tilt_; }
+  LayerVariance& heading() { return heading_; }
+
+ private:
+  LayerVariance tilt_;
+  LayerVariance heading_;
+};
+
+/// What the forward pass keeps per accepted sample (the estimate, its readings left in the samples).
+struct ForwardPoint {
+  Quat q_world_body;
+  Vec3 omega_body_rad_s;
+  Vec3 gyro_bias_rad_s;
+  std::uint32_t status;
+};
+
+/// What the backward pass keeps per accepted sample.
+struct BackwardPoint {
+  Quat q_world_body;
+  float tilt_variance;
+  float heading_variance;
+};
+
+/// log(q) for a unit q with w >= 0: the rotation vector. The combination's q is almost always
+/// within a degree of identity, where θ/sin(θ/2) = 2 asin(s)/s is its series in s² = sin²(θ/2)
+/// (to s⁶: relative error below 1e-11 for s < 0.01).
+Vec3 log_small(const Quat& q) {
+  const Vec3 v = q.vec();
+  const double s2 = v.squaredNorm();
+  if (s2 < 1e-4) return (2.0 * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0)))) * v;
+  return log_rotation_vector(q);
+}
+
+InputGuardParams guard_params(const TrackerConfig& c) {
+  InputGuardParams p;
+  p.gap_threshold_s = c.gap_threshold_s;
+  p.gyro_range_rad_s = c.gyro_range_rad_s;
+  p.accel_range_m_s2 = c.accel_range_m_s2;
+  p.mag_range_uT = c.mag_range_uT;
+  return p;
+}
+
+/// The positions of the samples the tracker will accept (its input guard, on remapped samples:
+/// the guard's rules do not depend on the axes). Both passes run over exactly these.
+std::vector<std::uint32_t> accepted_positions(std::span<const ImuSample> samples, const TrackerConfig& c) {
+  InputGuard guard(guard_params(c));
+  TrackerCounters counters;
+  std::vector<std::uint32_t> out;
+  out.reserve(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k)
+    if (guard.check(samples[k], counters).accepted) out.push_back(static_cast<std::uint32_t>(k));
+  return out;
+}
+
+/// The field reference the tracker's detector holds (mag_disturbance.hpp); nullopt for a filter
+/// without one, or none learnt.
+std::optional<FieldReference> field_reference(const Tracker& tracker) {
+  const auto* layered = dynamic_cast<const LayeredFilter*>(&tracker.filter());
+  if (!layered || !layered->params().mag_rejection) return std::nullopt;
+  const MagDisturbanceState& s = layered->mag_detector().state();
+  if (!(s.reference_norm_uT > 0.0)) return std::nullopt;
+  return FieldReference{s.reference_norm_uT, s.reference_sin_dip};
+}
+
+double seconds_between(std::int64_t a_ns, std::int64_t b_ns) { return 1e-9 * static_cast<double>(b_ns - a_ns); }
+
+}  // namespace
+
+std::optional<std::string> offline_params_error(const OfflineParams& params) {
+  if (!(params.initial_variance >= 1.0)) return "initial_variance must be >= 1";
+  if (params.tracker.gap_threshold_s)
+    if (auto error = gap_threshold_error(*params.tracker.gap_threshold_s)) return "gap threshold " + *error;
+  if (!make_filter(params.tracker)) return "unknown filter '" + params.tracker.filter + "'";
+  return std::nullopt;
+}
+
+TrackerCounters smooth_offline(std::span<const ImuSample> samples, const OfflineParams& params,
+                               const std::function<void(const Estimate&)>& sink) {
+  if (const auto error = offline_params_error(params)) throw std::invalid_argument(*error);
+  if (samples.size() > UINT32_MAX) throw std::invalid_argument("more than 2^32 samples");
+  const LayerTaus taus = layer_taus(params.tracker);
+  const std::optional<double> lead_s = params.tracker.layered.output_lead_s;
+  TrackerConfig config = params.tracker;
+  config.layered.output_lead_s.reset();  // applied once, to the combination
+  config.initial_q_world_body.reset();
+
+  const std::vector<std::uint32_t> accepted = accepted_positions(samples, config);
+  const std::size_t n = accepted.size();
+
+  // Forward pass, as online, over every sample (its counters are the result's).
+  std::vector<ForwardPoint> forward(n);
+  std::vector<std::uint8_t> forward_flags(n, 0);
+  std::vector<std::uint8_t> backward_flags(n, 0);
+  std::vector<bool> matched(n, false);
+  Tracker tracker(config);
+  {
+    std::size_t j = 0;
+    std::int64_t last_mag_ns = INT64_MIN;
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const auto e = tracker.update(samples[k]);
+      if (!e) continue;
+      while (j < n && accepted[j] < k) ++j;
+      if (j == n || accepted[j] != k) continue;  // not foreseen: left out (never expected)
+      forward[j] = {e->q_world_body, e->omega_body_rad_s, e->gyro_bias_rad_s, e->status};
+      forward_flags[j] = pass_flags(*e, last_mag_ns);
+      matched[j] = true;
+    }
+  }
+  if (n == 0) return tracker.counters();
+
+  // Backward pass, over the accepted samples in reverse, from the forward pass's state at the end
+  // (orientation, bias, field reference: it starts converged and in the same heading frame, which
+  // matters in 6D). An interval-mean reading belongs to the interval that ends at it; in reverse,
+  // the interval that ends at sample k is the one that ends at k + 1 going forward, so sample k
+  // carries k + 1's readings.
+  const bool shift = config.filter == "layered" && config.layered.rates_are_interval_means;
+  const std::int64_t mirror_ns = samples[accepted.front()].timestamp_ns + samples[accepted.back()].timestamp_ns;
+  std::vector<BackwardPoint> backward(n);
+  {
+    TrackerConfig backward_config = config;
+    backward_config.initial_q_world_body = forward.back().q_world_body;
+    backward_config.gyro_bias.initial_rad_s = -forward.back().gyro_bias_rad_s;
+    backward_config.layered.mag.initial_reference = field_reference(tracker);
+    Tracker reverse(backward_config);
+    PassVariance variance(taus, params.initial_variance);
+    std::int64_t last_mag_ns = INT64_MIN;
+    std::optional<std::int64_t> previous_ns;
+    for (std::size_t j = n; j-- > 0;) {
+      const ImuSample& here = samples[accepted[j]];
+      const ImuSample& from = shift && j + 1 < n ? samples[accepted[j + 1]] : here;
+      ImuSample r;
+      r.timestamp_ns = mirror_ns - here.timestamp_ns;
+      r.gyro_rad_s = -from.gyro_rad_s;
+      r.accel_m_s2 = from.accel_m_s2;
+      r.mag_uT = from.mag_uT;
+      const auto e = reverse.update(r);
+      if (!e) {
+        backward[j] = {Quat::Identity(), INFINITY, INFINITY};  // this sample trusts the forward pass
+        continue;
+      }
+      backward_flags[j] = pass_flags(*e, last_mag_ns);
+      variance.step(backward_flags[j], forward_flags[j], previous_ns ? seconds_between(*previous_ns, e->timestamp_ns) : 0.0);
+      previous_ns = e->timestamp_ns;
+      backward[j] = {e->q_world_body, static_cast<float>(variance.tilt().value()),
+                     static_cast<float>(variance.heading().value())};
+    }
+  }
+
+  // The combination, forward in time, with the forward pass's variance.
+  PassVariance variance(taus, params.initial_variance);
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!matched[j]) continue;
+    const ImuSample& s = samples[accepted[j]];
+    const ForwardPoint& f = forward[j];
+    variance.step(forward_flags[j], backward_flags[j], j > 0 ? seconds_between(samples[accepted[j - 1]].timestamp_ns, s.timestamp_ns) : 0.0);
+    Estimate e;
+    e.timestamp_ns = s.timestamp_ns;
+    e.q_world_body = f.q_world_body;
+    e.omega_body_rad_s = f.omega_body_rad_s;
+    e.gyro_bias_rad_s = f.gyro_bias_rad_s;
+    e.status = f.status;
+    if (forward_flags[j] & kHasAccel) e.accel_m_s2 = config.axis_remap.apply(*s.accel_m_s2);
+    if (forward_flags[j] & kHasMag) e.mag_uT = config.axis_remap.apply(*s.mag_uT);
+    const BackwardPoint& b = backward[j];
+    if (std::isfinite(b.tilt_variance)) {
+      const double pf_tilt = variance.tilt().value();
+      const double pf_heading = variance.heading().value();
+      const double w_tilt = pf_tilt / (pf_tilt + b.tilt_variance);
+      const double w_heading = pf_heading / (pf_heading + b.heading_variance);
+      Quat d = b.q_world_body * f.q_world_body.conjugate();
+      if (d.w() < 0.0) d.coeffs() = -d.coeffs();
+      const Vec3 v = log_small(d);
+      e.q_world_body =
+          (exp_rotation_vector_fast(Vec3(w_tilt * v.x(), w_tilt * v.y(), w_heading * v.z())) * f.q_world_body)
+              .normalized();
+    }
+    if (lead_s) e.q_world_body = (e.q_world_body * exp_rotation_vector_fast(e.omega_body_rad_s * *lead_s)).normalized();
+    sink(e);
+  }
+  return tracker.counters();
+}
+
+std::vector<Estimate> smooth_offline(std::span<const ImuSample> samples, const OfflineParams& params,
+                                     TrackerCounters* counters) {
+  std::vector<Estimate> out;
+  out.reserve(samples.size());
+  const TrackerCounters c = smooth_offline(samples, params, [&out](const Estimate& e) { out.push_back(e); });
+  if (counters) *counters = c;
+  return out;
+}
+
+}  // namespace imud::fusion
