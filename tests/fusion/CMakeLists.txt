@@ -19,5 +19,6 @@ imud_add_test_suite(imud_fusion_sim_tests
   filters_sim_test.cpp
   layered_sim_test.cpp
   low_rate_stream_test.cpp
+  offline_smoother_test.cpp
 )
 target_link_libraries(imud_fusion_sim_tests PRIVATE imud::fusion imud::sim)

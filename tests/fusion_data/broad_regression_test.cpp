@@ -8,6 +8,7 @@
 #include "imud/formats/number_text.hpp"
 #include "imud/formats/tum_trajectory.hpp"
 #include "imud/fusion/metrics.hpp"
+#include "imud/fusion/offline_smoother.hpp"
 #include "imud/fusion/tracker.hpp"
 
 #include <gtest/gtest.h>
@@ -208,6 +209,47 @@ TEST(BroadRegression, LayeredFilterOnAllNineTrials) {
   EXPECT_LT(sum_total / trials, 2.05);
   EXPECT_LT(sum_inclination / trials, 0.62);
   EXPECT_LT(sum_inclination_6d / trials, 0.62);
+}
+
+std::vector<StampedOrientation> run_offline(const Trial& trial, bool with_mag) {
+  formats::EurocCsvReader reader(trial.imu_path);
+  std::vector<ImuSample> samples;
+  ImuSample sample;
+  while (reader.next(sample)) {
+    if (!with_mag) sample.mag_uT.reset();
+    samples.push_back(sample);
+  }
+  std::vector<StampedOrientation> out;
+  for (const Estimate& e : smooth_offline(samples, OfflineParams{})) out.push_back({e.timestamp_ns, e.q_world_body});
+  return out;
+}
+
+TEST(BroadRegression, OfflineSmootherMeansAsInTheReadme) {
+  // The README's offline table (9D total, heading, inclination; 6D inclination, means over the nine
+  // trials): a change that makes the smoother worse by 3 % fails here.
+  constexpr double kTotal = 2.195, kHeading = 2.056, kInclination = 0.544, kInclination6d = 0.544;
+  double sum_total = 0.0, sum_heading = 0.0, sum_inclination = 0.0, sum_inclination_6d = 0.0;
+  int trials = 0;
+  for (const LayeredExpectation& x : kLayered) {
+    const auto trial = load_trial(x.trial);
+    ASSERT_TRUE(trial) << "BROAD trial " << x.trial << " not found under " << kBroadDir;
+    const Scores s = score(*trial, run_offline(*trial, true));
+    const Scores s6 = score(*trial, run_offline(*trial, false));
+    std::printf("%s offline: total %.3f heading %.3f inclination %.3f, 6D inclination %.3f deg\n", x.trial,
+                s.total_deg, s.heading_deg, s.inclination_deg, s6.inclination_deg);
+    sum_total += s.total_deg;
+    sum_heading += s.heading_deg;
+    sum_inclination += s.inclination_deg;
+    sum_inclination_6d += s6.inclination_deg;
+    ++trials;
+  }
+  const double n = trials;
+  std::printf("mean offline: total %.3f heading %.3f inclination %.3f, 6D inclination %.3f deg\n",
+              sum_total / n, sum_heading / n, sum_inclination / n, sum_inclination_6d / n);
+  EXPECT_LT(sum_total / n, 1.03 * kTotal);
+  EXPECT_LT(sum_heading / n, 1.03 * kHeading);
+  EXPECT_LT(sum_inclination / n, 1.03 * kInclination);
+  EXPECT_LT(sum_inclination_6d / n, 1.03 * kInclination6d);
 }
 
 }  // namespace
