@@ -2,6 +2,7 @@
 add_executable(imud_fusion_bench
   integrators_bench.cpp
   filters_bench.cpp
+  offline_bench.cpp
 )
 target_link_libraries(imud_fusion_bench PRIVATE imud::fusion benchmark::benchmark_main)
 imud_target_defaults(imud_fusion_bench)

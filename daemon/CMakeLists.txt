@@ -10,6 +10,7 @@ add_library(imud_daemon_core
   lib/layered_settings.cpp
   lib/recorder.cpp
   lib/device_runner.cpp
+  lib/offline_replay.cpp
   lib/daemon.cpp
   lib/tcp_client.cpp
   lib/http_files.cpp

@@ -1,4 +1,5 @@
 #include "device_runner.hpp"
+#include "offline_replay.hpp"
 
 #include "imud/drivers/log_budget.hpp"
 #include "imud/drivers/stream_diagnosis.hpp"
@@ -148,6 +149,15 @@ void DeviceRunner::run() {
 bool DeviceRunner::stream() {
   // A new tracker and sample clock per session: after a reconnect the device may count from zero.
   std::optional<fusion::Tracker> tracker;
+  // replay:FILE?offline=1: the whole file smoothed first; its estimates replace the tracker's.
+  std::optional<OfflineReplay> offline;
+  try {
+    offline = OfflineReplay::open(source_->uri(), tracker_config_);
+  } catch (const std::exception& e) {
+    device_log()->error("{}: stopped: offline smoothing: {}", path_, e.what());
+    return true;
+  }
+  if (offline) device_log()->info("{}: offline: {} samples read and smoothed", path_, offline->samples());
   SampleClock clock;
   DeviceInfo info{path_, source_->driver(), std::nullopt};
   bool announced_up = false;
@@ -221,6 +231,7 @@ bool DeviceRunner::stream() {
             }
           }
           report.estimate = tracker->update(sample);
+          if (offline) report.estimate = offline->next(report.estimate);
           // The first estimate after a restart of the device clock carries the flag.
           if (clock_restart_pending && report.estimate) {
             report.estimate->status |= fusion::kStatusClockRestart;

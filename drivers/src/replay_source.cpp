@@ -33,9 +33,13 @@ ReplayOptions parse_replay_options(const DeviceUri& uri) {
       if (value != "0" && value != "1")
         throw std::invalid_argument("device '" + uri.text + "': loop must be 0 or 1, not '" + value + "'");
       options.loop = value == "1";
+    } else if (key == "offline") {
+      // Read by the daemon (smoothing needs the whole file first); the source plays as usual.
+      if (value != "0" && value != "1")
+        throw std::invalid_argument("device '" + uri.text + "': offline must be 0 or 1, not '" + value + "'");
     } else {
       throw std::invalid_argument("device '" + uri.text + "': unknown parameter '" + key +
-                                  "' (replay knows speed, loop)");
+                                  "' (replay knows speed, loop, offline)");
     }
   }
   return options;
