@@ -16,6 +16,7 @@ imud_add_test_suite(imud_e2e_tests
   file_faults_e2e_test.cpp
   hid_replay_e2e_test.cpp
   hostile_input_e2e_test.cpp
+  offline_replay_e2e_test.cpp
 )
 # The line client (real POSIX sockets) comes from the daemon library; the daemon itself is the binary.
 target_link_libraries(imud_e2e_tests PRIVATE imud_daemon_core imud::formats)
