@@ -3,12 +3,12 @@
 // samples before and after it.
 //
 // Two passes of the tracker (the same stages and filter as online), then one combination:
-//  1. Backward: the recording in reverse (time mirrored, gyro negated; for interval-mean samples each
-//     reading moves to the sample that starts its interval, so it is again the mean over the
-//     interval that ends there). It starts cold at the recording's end and has learnt bias, tilt
-//     and heading by its start. Per sample it keeps q_world_body and its own uncertainty.
-//  2. Forward: starts from the backward pass's orientation and gyro bias at the first sample (so it
-//     starts converged and in the same heading frame, which matters in 6D) and runs as online.
+//  1. Forward: the tracker as online, over every sample (its counters are the result's).
+//  2. Backward: the accepted samples in reverse (time mirrored, gyro negated; for interval-mean
+//     samples each reading moves to the sample that starts its interval, so it is again the mean
+//     over the interval that ends there), starting from the forward pass's orientation, gyro bias
+//     and magnetic field reference at the end: converged from its first sample and in the same
+//     heading frame, which matters in 6D.
 //  3. Per sample the two orientations are combined in the world frame, tilt (rotation about
 //     horizontal axes) and heading (about the vertical) each weighted by the inverse of its pass's
 //     variance: q = exp(w ∘ log(q_b ⊗ q_f⁻¹)) ⊗ q_f, w = P_f / (P_f + P_b) per axis group.
@@ -16,15 +16,16 @@
 // The variance of each pass is a scalar per layer, in units of that layer's steady-state variance,
 // from the filter's time constant τ (accel_tau_s for tilt, mag_tau_s for heading): while the layer
 // corrects, dP/dt = (2/τ)(1 − P); while it cannot (accelerometer rejected or missing; field
-// disturbed, missing or silent for kMagSilence_s), dP/dt = 2/τ, the same drift without the
-// correction. A pass starts at initial_variance and is set back to it after a gap. This is what
-// decides, with both sides known, how long a magnetic disturbance or an accelerometer outage lasts
+// disturbed in either pass, missing or silent for kMagSilence_s), dP/dt = 2/τ, the same drift
+// without the correction. Each pass starts at initial_variance (the backward pass too: it takes the
+// forward pass's orientation and bias, but its low-passes start empty) and is set back to it after
+// a gap. This is what decides, with both sides known, how long a magnetic disturbance or an accelerometer outage lasts
 // and which side of it to trust: the pass that comes out of clean data is weighted, the one that
-// rode the disturbance on its gyro is not. Static and kinetic accelerations, the low-passes' lag and
+// rode the disturbance on its gyro is not. Kinetic accelerations, the low-passes' lag and
 // the bias's slow drift come out of the two passes with opposite signs and cancel in the mean.
 //
-// Memory: the backward pass's result, 48 bytes per accepted sample, beside the caller's samples.
-// Time: two tracker passes and one log and exp per sample.
+// Memory: both passes' results, about 130 bytes per accepted sample, beside the caller's samples.
+// Time: two tracker passes and one log and exp per sample, linear in the recording's length.
 
 #include "imud/fusion/estimate.hpp"
 #include "imud/fusion/imu_sample.hpp"
