@@ -27,6 +27,7 @@ add_library(imud_daemon_core
   mqtt/mqtt_topics.cpp
   mqtt/mqtt_outbox.cpp
   mqtt/mqtt_publisher.cpp
+  core/offline_replay.cpp
   core/device_runner.cpp
   core/daemon.cpp
 )
