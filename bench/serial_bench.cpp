@@ -2,10 +2,7 @@
 // checksum, decoder, assembler to ImuSample), for each protocol, on a stream of encoded samples
 // fed in 4 KiB reads as a port delivers them. Bytes per second are reported too: compare them with
 // the link's rate (921600 baud is 92 kB/s).
-#include "imud/drivers/mavlink/encoder.hpp"
-#include "imud/drivers/protocol.hpp"
-#include "imud/drivers/witmotion/encoder.hpp"
-#include "imud/drivers/ximu3/encoder.hpp"
+#include "imud/drivers/serial/sample_decoder.hpp"
 #include "imud/fusion/rotation.hpp"
 
 #include <benchmark/benchmark.h>
@@ -21,6 +18,7 @@ using namespace imud;
 std::vector<std::uint8_t> encoded_stream(const std::string& protocol) {
   std::vector<std::uint8_t> stream;
   std::vector<std::uint8_t> frame;
+  const auto encode = drivers::find_sim_encoding(protocol)->make();
   for (int k = 0; k < 1000; ++k) {
     fusion::ImuSample s;
     const double t = k * 1e-3;
@@ -29,21 +27,13 @@ std::vector<std::uint8_t> encoded_stream(const std::string& protocol) {
     s.accel_m_s2 = fusion::Vec3(0.2, -0.1, 9.8);
     s.mag_uT = fusion::Vec3(20.0, 5.0, -40.0);
     frame.clear();
-    if (protocol == "witmotion") {
-      drivers::witmotion::encode_sample(s, {}, frame);
-    } else if (protocol == "mavlink") {
-      frame = drivers::mavlink::encode_highres_imu(s, {static_cast<std::uint8_t>(k), 1, 1});
-    } else {
-      drivers::ximu3::encode_sample(
-          s, protocol == "ximu3" ? drivers::ximu3::Encoding::ascii : drivers::ximu3::Encoding::binary, 50.0,
-          frame);
-    }
+    encode(s, frame);
     stream.insert(stream.end(), frame.begin(), frame.end());
   }
   return stream;
 }
 
-void BM_Decode(benchmark::State& state, const std::string& protocol, drivers::Protocol kind) {
+void BM_Decode(benchmark::State& state, const std::string& protocol, const std::string& kind) {
   const auto stream = encoded_stream(protocol);
   auto decoder = drivers::make_sample_decoder(kind);
   std::int64_t host_ns = 0;
@@ -65,7 +55,7 @@ void BM_Decode(benchmark::State& state, const std::string& protocol, drivers::Pr
 }
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_Decode, witmotion, std::string("witmotion"), imud::drivers::Protocol::witmotion);
-BENCHMARK_CAPTURE(BM_Decode, mavlink, std::string("mavlink"), imud::drivers::Protocol::mavlink);
-BENCHMARK_CAPTURE(BM_Decode, ximu3_ascii, std::string("ximu3"), imud::drivers::Protocol::ximu3);
-BENCHMARK_CAPTURE(BM_Decode, ximu3_binary, std::string("ximu3-binary"), imud::drivers::Protocol::ximu3);
+BENCHMARK_CAPTURE(BM_Decode, witmotion, std::string("witmotion"), std::string("witmotion"));
+BENCHMARK_CAPTURE(BM_Decode, mavlink, std::string("mavlink"), std::string("mavlink"));
+BENCHMARK_CAPTURE(BM_Decode, ximu3_ascii, std::string("ximu3"), std::string("ximu3"));
+BENCHMARK_CAPTURE(BM_Decode, ximu3_binary, std::string("ximu3-binary"), std::string("ximu3"));

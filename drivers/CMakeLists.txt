@@ -3,32 +3,37 @@ add_library(imud_drivers
   src/replay_source.cpp
   src/open_source.cpp
   src/sim_source.cpp
-  # Serial protocols: one folder each (framer, pure decoder, assembler, encoder).
   src/tick_unwrapper.cpp
   src/host_time_smoother.cpp
-  src/protocol.cpp
-  src/protocol_detector.cpp
+  # Serial protocols: one folder each (framer, pure decoder, assembler, encoder, and protocol.cpp: its
+  # entry in the table src/serial/serial_protocols.cpp).
   src/witmotion/framer.cpp
   src/witmotion/decoder.cpp
   src/witmotion/assembler.cpp
   src/witmotion/encoder.cpp
+  src/witmotion/protocol.cpp
   src/mavlink/framer.cpp
   src/mavlink/decoder.cpp
   src/mavlink/assembler.cpp
   src/mavlink/encoder.cpp
+  src/mavlink/protocol.cpp
+  src/mavlink/tlog.cpp
   src/ximu3/framer.cpp
   src/ximu3/decoder.cpp
   src/ximu3/assembler.cpp
   src/ximu3/encoder.cpp
-  # Serial transport and source.
-  src/serial_port.cpp
-  src/tty_port.cpp
-  src/tty_baud.cpp
-  src/raw_capture.cpp
-  src/pseudo_terminal.cpp
-  src/serial_source.cpp
-  src/stream_diagnosis.cpp
-  src/tlog.cpp
+  src/ximu3/protocol.cpp
+  # Serial transport, the protocol table and detection, the source.
+  src/serial/serial_protocols.cpp
+  src/serial/option_text.cpp
+  src/serial/protocol_detector.cpp
+  src/serial/serial_port.cpp
+  src/serial/tty_port.cpp
+  src/serial/tty_baud.cpp
+  src/serial/raw_capture.cpp
+  src/serial/pseudo_terminal.cpp
+  src/serial/serial_source.cpp
+  src/serial/stream_diagnosis.cpp
   # HID: descriptor parser, pure decoders, hidapi transport, recorded streams, the device loop.
   src/hid/report_descriptor.cpp
   src/hid/descriptor_text.cpp
@@ -47,7 +52,14 @@ add_library(imud_drivers
   src/hid/sensor_group.cpp
 )
 add_library(imud::drivers ALIAS imud_drivers)
-target_include_directories(imud_drivers PUBLIC include)
+# include/: what users of the library need. src/: the headers that live next to their sources
+# (framers, decoders, assemblers), for the library itself and for the tests, fuzzers and benchmarks
+# that exercise them (imud::drivers_internals).
+target_include_directories(imud_drivers PUBLIC include PRIVATE src)
+add_library(imud_drivers_internals INTERFACE)
+add_library(imud::drivers_internals ALIAS imud_drivers_internals)
+target_include_directories(imud_drivers_internals INTERFACE src)
+target_link_libraries(imud_drivers_internals INTERFACE imud_drivers)
 target_link_libraries(imud_drivers PUBLIC imud::fusion imud::sim imud::formats PRIVATE spdlog::spdlog PkgConfig::libserialport PkgConfig::hidapi)
 imud_target_defaults(imud_drivers)
 imud_glue_code(imud_drivers)

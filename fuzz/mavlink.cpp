@@ -4,8 +4,8 @@
 
 #include "serial_stream.hpp"
 
-#include "imud/drivers/mavlink/crc.hpp"
-#include "imud/drivers/mavlink/decoder.hpp"
+#include "mavlink/crc.hpp"
+#include "mavlink/decoder.hpp"
 
 #include <vector>
 
@@ -53,13 +53,13 @@ void check_decode(std::span<const std::uint8_t> frame) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace imud;
   const auto bytes = fuzz::bytes_of(data, size);
-  fuzz::run_serial_stream(drivers::Protocol::mavlink, {}, bytes);
+  fuzz::run_serial_stream("mavlink", {}, bytes);
   check_decode(bytes);
   if (size == 0) return 0;
   const auto sealed = with_good_crcs(bytes.subspan(1));
   check_decode(sealed);
   std::vector<std::uint8_t> stream{data[0]};
   stream.insert(stream.end(), sealed.begin(), sealed.end());
-  fuzz::run_serial_stream(drivers::Protocol::mavlink, {}, stream);
+  fuzz::run_serial_stream("mavlink", {}, stream);
   return 0;
 }

@@ -4,12 +4,12 @@
 
 #include "fuzz_util.hpp"
 
-#include "imud/drivers/protocol.hpp"
+#include "imud/drivers/serial/sample_decoder.hpp"
 
 namespace imud::fuzz {
 
 /// data[0] picks the read lengths; the rest is the stream.
-inline void run_serial_stream(drivers::Protocol protocol, const drivers::ProtocolOptions& options,
+inline void run_serial_stream(std::string_view protocol, const drivers::ProtocolOptions& options,
                               std::span<const std::uint8_t> data) {
   if (data.empty()) return;
   const auto decoder = drivers::make_sample_decoder(protocol, options);

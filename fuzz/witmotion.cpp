@@ -4,8 +4,10 @@
 
 #include "serial_stream.hpp"
 
-#include "imud/drivers/witmotion/decoder.hpp"
+#include "witmotion/decoder.hpp"
+#include "witmotion/protocol.hpp"
 
+#include <array>
 #include <variant>
 #include <vector>
 
@@ -39,17 +41,21 @@ std::vector<std::uint8_t> with_good_sums(std::span<const std::uint8_t> in) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace imud;
   const auto bytes = fuzz::bytes_of(data, size);
-  drivers::ProtocolOptions options;
   // The options that change how counts become SI, picked by the first byte's top bits.
-  if (size > 0 && (data[0] & 0x80) != 0) options.witmotion.mag_uT_per_count = 0.0667;
-  if (size > 0 && (data[0] & 0x40) != 0) options.witmotion.quaternion_order = drivers::witmotion::QuaternionOrder::xyzw;
-  fuzz::run_serial_stream(drivers::Protocol::witmotion, options, bytes);
+  static const std::array<drivers::ProtocolOptions, 4> choices = {
+      drivers::ProtocolOptions{},
+      drivers::parse_protocol_options(drivers::parse_device_uri("serial:fuzz?quaternion=xyzw")),
+      drivers::parse_protocol_options(drivers::parse_device_uri("serial:fuzz?mag_uT_per_count=0.0667")),
+      drivers::parse_protocol_options(drivers::parse_device_uri("serial:fuzz?mag_uT_per_count=0.0667&quaternion=xyzw")),
+  };
+  const auto& options = choices[size > 0 ? (data[0] >> 6) : 0];
+  fuzz::run_serial_stream("witmotion", options, bytes);
 
-  const auto message = drivers::witmotion::decode(bytes, options.witmotion);
+  const auto message = drivers::witmotion::decode(bytes, drivers::witmotion::parse_options(options.uri).decode);
   if (message) {
     fuzz::require(size == drivers::witmotion::kFrameSize);
     fuzz::require(message_is_finite(*message));
   }
-  if (size > 0) fuzz::run_serial_stream(drivers::Protocol::witmotion, options, with_good_sums(bytes));
+  if (size > 0) fuzz::run_serial_stream("witmotion", options, with_good_sums(bytes));
   return 0;
 }

@@ -3,7 +3,7 @@
 
 #include "serial_stream.hpp"
 
-#include "imud/drivers/ximu3/decoder.hpp"
+#include "ximu3/decoder.hpp"
 
 #include <cmath>
 #include <variant>
@@ -26,9 +26,10 @@ bool message_is_finite(const imud::drivers::ximu3::Message& message) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace imud;
   const auto bytes = fuzz::bytes_of(data, size);
-  drivers::ProtocolOptions options;
-  if (size > 0 && (data[0] & 0x80) != 0) options.ximu3.mag_uT_per_unit = 1.0;
-  fuzz::run_serial_stream(drivers::Protocol::ximu3, options, bytes);
+  static const auto with_mag =
+      drivers::parse_protocol_options(drivers::parse_device_uri("serial:fuzz?mag_uT_per_unit=1"));
+  const bool mag = size > 0 && (data[0] & 0x80) != 0;
+  fuzz::run_serial_stream("ximu3", mag ? with_mag : drivers::ProtocolOptions{}, bytes);
 
   const auto message = drivers::ximu3::decode(bytes);
   if (message) fuzz::require(message_is_finite(*message));

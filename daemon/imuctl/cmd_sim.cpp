@@ -5,6 +5,7 @@
 #include "option_range.hpp"
 #include "cmd_sim_pty.hpp"
 
+#include "imud/drivers/serial/serial_protocol.hpp"
 #include "imud/formats/euroc_csv.hpp"
 #include "imud/formats/tum_trajectory.hpp"
 #include "imud/sim/builtin_scenarios.hpp"
@@ -111,8 +112,8 @@ void imud::imuctl::add_sim_command(CLI::App& app) {
   cmd->add_flag("--ideal", options->ideal, "Noise-free IMU measurements");
   cmd->add_flag("--list", options->list, "List the built-in scenarios");
   cmd->add_option("--pty", options->pty_protocol,
-                  "Act as a serial device: write the IMU in real time to a new pty in this protocol "
-                  "(witmotion, mavlink, ximu3, ximu3-binary) until stopped; prints the pty's path");
+                  "Act as a serial device: write the IMU in real time to a new pty in this protocol (" +
+                      imud::drivers::sim_encoding_names() + ") until stopped; prints the pty's path");
   cmd->add_option("--link", options->link_path, "With --pty: also create this symlink to the pty");
   cmd->callback([options] {
     try {

@@ -5,26 +5,19 @@
 #include "cmd_sim_pty.hpp"
 #include "stop_signal.hpp"
 
-#include "imud/drivers/mavlink/encoder.hpp"
 #include "imud/drivers/pseudo_terminal.hpp"
+#include "imud/drivers/serial/serial_protocol.hpp"
 #include "imud/drivers/sim_source.hpp"
-#include "imud/drivers/witmotion/encoder.hpp"
-#include "imud/drivers/ximu3/encoder.hpp"
 #include "imud/sim/builtin_scenarios.hpp"
 
 #include <cstdio>
 #include <vector>
 
-namespace {
-
-// x-IMU3 magnetometer messages are in arbitrary units; 1 a.u. = 50 µT keeps them near 1.
-constexpr double kXimu3MagUtPerUnit = 50.0;
-
-}  // namespace
-
 int imud::imuctl::run_sim_pty(const SimPtyOptions& o) {
-  if (o.protocol != "witmotion" && o.protocol != "mavlink" && o.protocol != "ximu3" && o.protocol != "ximu3-binary") {
-    std::fprintf(stderr, "imuctl sim: --pty %s: expected witmotion, mavlink, ximu3 or ximu3-binary\n", o.protocol.c_str());
+  const imud::drivers::SimEncoding* encoding = imud::drivers::find_sim_encoding(o.protocol);
+  if (!encoding) {
+    std::fprintf(stderr, "imuctl sim: --pty %s: expected one of %s\n", o.protocol.c_str(),
+                 imud::drivers::sim_encoding_names().c_str());
     return 2;
   }
   imud::sim::Scenario scenario = imud::sim::load_scenario(o.scenario);
@@ -40,23 +33,16 @@ int imud::imuctl::run_sim_pty(const SimPtyOptions& o) {
   std::printf("%s\n", o.link_path.empty() ? pty.slave_path().c_str() : o.link_path.c_str());
   std::fflush(stdout);
 
+  const imud::drivers::SimEncoder encode = encoding->make();
   imuctl::install_stop_signals();
   std::vector<std::uint8_t> bytes;
-  std::uint8_t seq = 0;
   while (!imuctl::stop_requested()) {
     imud::fusion::ImuSample sample;
     const auto status = source.read(sample, std::chrono::milliseconds(100));
     if (status == imud::drivers::ReadStatus::end) break;
     if (status != imud::drivers::ReadStatus::sample) continue;
     bytes.clear();
-    if (o.protocol == "witmotion") {
-      imud::drivers::witmotion::encode_sample(sample, {}, bytes);
-    } else if (o.protocol == "mavlink") {
-      bytes = imud::drivers::mavlink::encode_highres_imu(sample, {seq++, 1, 1});
-    } else {
-      const auto encoding = o.protocol == "ximu3" ? imud::drivers::ximu3::Encoding::ascii : imud::drivers::ximu3::Encoding::binary;
-      imud::drivers::ximu3::encode_sample(sample, encoding, kXimu3MagUtPerUnit, bytes);
-    }
+    encode(sample, bytes);
     pty.write(bytes);  // like a device: bytes nobody reads are lost, the clock goes on
   }
   if (pty.dropped_bytes() > 0)

@@ -9,7 +9,7 @@ namespace imud::imuctl {
 
 struct SimPtyOptions {
   std::string scenario;
-  std::string protocol;  // witmotion, mavlink, ximu3 (ASCII), ximu3-binary
+  std::string protocol;  // a SimEncoding name (serial_protocol.hpp): witmotion, mavlink, ximu3, …
   std::string link_path;  // optional symlink to the pty slave
   std::optional<double> duration_s;
   std::optional<std::uint64_t> seed;

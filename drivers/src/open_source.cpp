@@ -4,7 +4,7 @@
 #include "imud/drivers/hid/hid_source.hpp"
 #include "imud/drivers/raw_capture.hpp"
 #include "imud/drivers/replay_source.hpp"
-#include "imud/drivers/serial_source.hpp"
+#include "imud/drivers/serial/serial_source.hpp"
 #include "imud/drivers/sim_source.hpp"
 #include "imud/formats/regular_file.hpp"
 #include "imud/drivers/tlog.hpp"

@@ -1,7 +1,7 @@
 #include "imud/drivers/open_source.hpp"
 
 #include "imud/drivers/hid/hid_source.hpp"
-#include "imud/drivers/serial_source.hpp"
+#include "imud/drivers/serial/serial_source.hpp"
 
 #include "imud/formats/format_error.hpp"
 

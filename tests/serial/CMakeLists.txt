@@ -11,5 +11,5 @@ imud_add_test_suite(imud_serial_tests
   serial_source_pty_test.cpp
   tty_baud_test.cpp
 )
-target_link_libraries(imud_serial_tests PRIVATE imud::drivers)
+target_link_libraries(imud_serial_tests PRIVATE imud::drivers_internals)
 imud_glue_code(imud_serial_tests)

@@ -3,9 +3,9 @@
 
 #include "reference_frames.hpp"
 
-#include "imud/drivers/mavlink/framer.hpp"
-#include "imud/drivers/witmotion/framer.hpp"
-#include "imud/drivers/ximu3/framer.hpp"
+#include "mavlink/framer.hpp"
+#include "witmotion/framer.hpp"
+#include "ximu3/framer.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,11 +3,11 @@
 
 #include "reference_frames.hpp"
 
-#include "imud/drivers/mavlink/assembler.hpp"
-#include "imud/drivers/mavlink/crc.hpp"
-#include "imud/drivers/mavlink/decoder.hpp"
+#include "mavlink/assembler.hpp"
+#include "mavlink/crc.hpp"
+#include "mavlink/decoder.hpp"
 #include "imud/drivers/mavlink/encoder.hpp"
-#include "imud/drivers/mavlink/framer.hpp"
+#include "mavlink/framer.hpp"
 
 #include <gtest/gtest.h>
 

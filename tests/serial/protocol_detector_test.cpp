@@ -2,14 +2,13 @@
 
 #include "reference_frames.hpp"
 
-#include "imud/drivers/protocol_detector.hpp"
+#include "imud/drivers/serial/protocol_detector.hpp"
 
 #include <gtest/gtest.h>
 
 namespace imud::serial_test {
 namespace {
 
-using drivers::Protocol;
 using drivers::ProtocolDetector;
 
 Bytes repeat(const Bytes& b, int n) {
@@ -18,17 +17,17 @@ Bytes repeat(const Bytes& b, int n) {
   return out;
 }
 
-std::optional<Protocol> detect(const Bytes& stream) {
+const drivers::SerialProtocol* detect(const Bytes& stream) {
   ProtocolDetector d;
   return d.feed(stream, 0);
 }
 
 TEST(ProtocolDetector, RecognisesEachProtocolAfterGarbage) {
   const Bytes garbage = {0x00, 0xFD, 0x55, 0x0A, 0x13, 0xC9, 0x0A};
-  EXPECT_EQ(detect(cat({garbage, repeat(cat({kWitAccel, kWitGyro}), 3)})), Protocol::witmotion);
-  EXPECT_EQ(detect(cat({garbage, repeat(mavlink_scaled_imu(), 3)})), Protocol::mavlink);
-  EXPECT_EQ(detect(cat({garbage, repeat(ximu3_ascii_inertial(), 3)})), Protocol::ximu3);
-  EXPECT_EQ(detect(cat({garbage, repeat(kXimu3BinaryInertial, 3)})), Protocol::ximu3);
+  EXPECT_EQ(detect(cat({garbage, repeat(cat({kWitAccel, kWitGyro}), 3)})), drivers::find_serial_protocol("witmotion"));
+  EXPECT_EQ(detect(cat({garbage, repeat(mavlink_scaled_imu(), 3)})), drivers::find_serial_protocol("mavlink"));
+  EXPECT_EQ(detect(cat({garbage, repeat(ximu3_ascii_inertial(), 3)})), drivers::find_serial_protocol("ximu3"));
+  EXPECT_EQ(detect(cat({garbage, repeat(kXimu3BinaryInertial, 3)})), drivers::find_serial_protocol("ximu3"));
 }
 
 TEST(ProtocolDetector, UndecidedOnTooFewFramesOrNoise) {
@@ -42,7 +41,7 @@ TEST(ProtocolDetector, FirstToThreeWinsAndKeepsItsSamples) {
   // Two MAVLink frames, then WitMotion groups: WitMotion reaches three frames first.
   const Bytes stream = cat({mavlink_scaled_imu(), mavlink_scaled_imu(), repeat(cat({kWitAccel, kWitGyro}), 4)});
   ProtocolDetector d;
-  EXPECT_EQ(d.feed(stream, 42), Protocol::witmotion);
+  EXPECT_EQ(d.feed(stream, 42), drivers::find_serial_protocol("witmotion"));
   auto decoder = d.take_decoder();
   ASSERT_TRUE(decoder);
   int samples = 0;
@@ -52,7 +51,7 @@ TEST(ProtocolDetector, FirstToThreeWinsAndKeepsItsSamples) {
 }
 
 TEST(SampleDecoder, MavlinkChainSplitAnywhere) {
-  auto decoder = drivers::make_sample_decoder(Protocol::mavlink);
+  auto decoder = drivers::make_sample_decoder("mavlink");
   const Bytes stream = cat({Bytes{0x01, 0x02}, mavlink_heartbeat(), mavlink_scaled_imu(), mavlink_scaled_imu()});
   for (std::size_t i = 0; i < stream.size(); i += 5)
     decoder->feed(std::span(stream).subspan(i, std::min<std::size_t>(5, stream.size() - i)), 1);

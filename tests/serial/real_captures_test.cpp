@@ -4,13 +4,13 @@
 // capture's own source (com-diag-hazer, Hazer/tst/unittest-dally.c) expects, with the vendor's
 // scales (WT901BLECL datasheet §6.1).
 
-#include "imud/drivers/mavlink/decoder.hpp"
-#include "imud/drivers/mavlink/framer.hpp"
-#include "imud/drivers/protocol_detector.hpp"
+#include "mavlink/decoder.hpp"
+#include "mavlink/framer.hpp"
+#include "imud/drivers/serial/protocol_detector.hpp"
 #include "imud/drivers/raw_capture.hpp"
 #include "imud/drivers/tlog.hpp"
-#include "imud/drivers/witmotion/decoder.hpp"
-#include "imud/drivers/witmotion/framer.hpp"
+#include "witmotion/decoder.hpp"
+#include "witmotion/framer.hpp"
 #include "imud/fusion/imu_sample.hpp"
 
 #include <gtest/gtest.h>
@@ -28,7 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Bytes = std::vector<std::uint8_t>;
-using drivers::Protocol;
 
 constexpr double kG = 9.80665;
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -42,7 +41,7 @@ Bytes read_bytes(const fs::path& p) {
   return Bytes(std::istreambuf_iterator<char>(in), {});
 }
 
-std::vector<fusion::ImuSample> decode_all(Protocol p, const Bytes& bytes,
+std::vector<fusion::ImuSample> decode_all(std::string_view p, const Bytes& bytes,
                                           const drivers::ProtocolOptions& o = {}) {
   auto decoder = drivers::make_sample_decoder(p, o);
   decoder->feed(bytes, 0);
@@ -70,7 +69,7 @@ std::vector<Bytes> witmotion_packets() {
 }
 
 TEST(RealPx4, MavlinkV1AndV2HighresImuAreBothDecoded) {
-  const auto samples = decode_all(Protocol::mavlink, read_bytes(real("mavlink/px4_GH-5.bin")));
+  const auto samples = decode_all("mavlink", read_bytes(real("mavlink/px4_GH-5.bin")));
   // mavlink_reference.py: 7 v1 and 14 v2 HIGHRES_IMU frames (the first IMU message is v1 105).
   ASSERT_EQ(samples.size(), 21U);
   const auto& s = samples.front();
@@ -88,7 +87,7 @@ TEST(RealPx4, MavlinkV1AndV2HighresImuAreBothDecoded) {
 }
 
 TEST(RealArduPilot, RawImuIsScaledAsArduPilotSendsIt) {
-  const auto samples = decode_all(Protocol::mavlink, read_bytes(real("mavlink/ardupilot_raw_imu.mavlink")));
+  const auto samples = decode_all("mavlink", read_bytes(real("mavlink/ardupilot_raw_imu.mavlink")));
   ASSERT_EQ(samples.size(), 63U);  // mavlink_reference.py: 63 RAW_IMU frames, nothing else with IMU data
   const auto& s = samples.front();
   EXPECT_EQ(s.timestamp_ns, 14'840'273'721'000);
@@ -103,9 +102,8 @@ TEST(RealArduPilot, RawImuIsScaledAsArduPilotSendsIt) {
 }
 
 TEST(RealArduPilot, RawImuAsCountsIsNotUsedAndSaysWhy) {
-  drivers::ProtocolOptions o;
-  o.mavlink_decode.raw_imu = drivers::mavlink::RawImuUnits::counts;
-  auto decoder = drivers::make_sample_decoder(Protocol::mavlink, o);
+  const auto o = drivers::parse_protocol_options(drivers::parse_device_uri("serial:/dev/x?mavlink_raw_imu=counts"));
+  auto decoder = drivers::make_sample_decoder("mavlink", o);
   decoder->feed(read_bytes(real("mavlink/ardupilot_raw_imu.mavlink")), 0);
   fusion::ImuSample s;
   EXPECT_FALSE(decoder->next_sample(s));
@@ -183,11 +181,11 @@ TEST(RealWitmotionBle, PacketsDecodeToTheWordsTheirSourceExpectsWithTheVendorSca
 TEST(RealWitmotionBle, StreamGivesOneSampleAndIsDetected) {
   Bytes stream;
   for (const auto& p : witmotion_packets()) stream.insert(stream.end(), p.begin(), p.end());
-  const auto samples = decode_all(Protocol::witmotion, stream);
+  const auto samples = decode_all("witmotion", stream);
   ASSERT_EQ(samples.size(), 1U);  // one 0x61 packet; the magnetometer reply comes after it
   EXPECT_NEAR(samples[0].accel_m_s2->z(), 2087 / 32768.0 * 16 * kG, 1e-12);
   drivers::ProtocolDetector detector;
-  EXPECT_EQ(detector.feed(stream, 0), Protocol::witmotion);
+  EXPECT_EQ(detector.feed(stream, 0), drivers::find_serial_protocol("witmotion"));
 }
 
 /// Random bytes as a fast link delivers them: WitMotion's checks pass on some 11-byte windows
@@ -204,7 +202,7 @@ TEST(Noise, RandomBytesGiveNoWitmotionSampleAndNoProtocol) {
     if ((sum & 0xFF) == noise[i + 10]) ++passing;
   }
   EXPECT_GT(passing, 0U);  // about one in 2^20 bytes: frames a single checksum would accept
-  EXPECT_TRUE(decode_all(Protocol::witmotion, noise).empty());
+  EXPECT_TRUE(decode_all("witmotion", noise).empty());
   drivers::ProtocolDetector detector;
   for (std::size_t i = 0; i < (1U << 20); i += 4096)  // detection feeds byte by byte: 1 MiB is enough
     ASSERT_FALSE(detector.feed(std::span(noise).subspan(i, 4096), 0));

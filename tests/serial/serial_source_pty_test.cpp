@@ -5,7 +5,8 @@
 #include "imud/drivers/mavlink/encoder.hpp"
 #include "imud/drivers/open_source.hpp"
 #include "imud/drivers/pseudo_terminal.hpp"
-#include "imud/drivers/serial_source.hpp"
+#include "imud/drivers/serial/serial_source.hpp"
+#include "witmotion/protocol.hpp"
 #include "imud/drivers/witmotion/encoder.hpp"
 #include "imud/drivers/ximu3/encoder.hpp"
 
@@ -84,7 +85,7 @@ TEST(SerialSourcePty, MovedSymlinkAndClosedPtyReconnect) {
   first->create_link(link);
   SerialSourceOptions options;
   options.path = link;
-  options.protocol = Protocol::mavlink;
+  options.protocol = find_serial_protocol("mavlink");
   options.first_backoff = 10ms;
   SerialSource source("serial:" + link, options);
   ASSERT_GE(pump(*first, source, "mavlink", 0, 3).size(), 3U);
@@ -130,7 +131,7 @@ TEST(SerialSourcePty, WitmotionTimesAreSmoothedAndIncreasing) {
 TEST(SerialSourcePty, MissingPortTimesOutWithoutThrowing) {
   SerialSourceOptions options;
   options.path = "/dev/imud-no-such-port";
-  options.protocol = Protocol::witmotion;
+  options.protocol = find_serial_protocol("witmotion");
   SerialSource source("serial:/dev/imud-no-such-port", options);
   fusion::ImuSample s;
   EXPECT_EQ(source.read(s, 30ms), ReadStatus::timeout);
@@ -154,8 +155,8 @@ TEST(SerialSourceUri, ParametersAreChecked) {
   EXPECT_NE(error_of("serial:/dev/x?gyro_range_dps=-1").find("gyro_range_dps"), std::string::npos);
   const auto o = parse_serial_options(parse_device_uri("serial:/dev/x?baud=9600&protocol=witmotion&accel_range_g=4"));
   EXPECT_EQ(o.settings.baud, 9600);
-  EXPECT_EQ(o.protocol, Protocol::witmotion);
-  EXPECT_DOUBLE_EQ(o.protocol_options.witmotion.accel_range_g, 4.0);
+  EXPECT_EQ(o.protocol, find_serial_protocol("witmotion"));
+  EXPECT_DOUBLE_EQ(witmotion::parse_options(o.protocol_options.uri).decode.accel_range_g, 4.0);
 }
 
 }  // namespace

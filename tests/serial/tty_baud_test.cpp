@@ -1,7 +1,7 @@
 // Baud rates on the termios path (ptys and anything libserialport refuses): every rate is set by
 // number, so rates without a Bnnn constant work, and the terminal reports back exactly that rate.
 #include "imud/drivers/pseudo_terminal.hpp"
-#include "imud/drivers/serial_port.hpp"
+#include "imud/drivers/serial/serial_port.hpp"
 
 #include <asm/termbits.h>
 #include <fcntl.h>

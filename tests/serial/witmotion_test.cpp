@@ -2,8 +2,8 @@
 
 #include "reference_frames.hpp"
 
-#include "imud/drivers/witmotion/assembler.hpp"
-#include "imud/drivers/witmotion/decoder.hpp"
+#include "witmotion/assembler.hpp"
+#include "witmotion/decoder.hpp"
 #include "imud/drivers/witmotion/encoder.hpp"
 
 #include <gtest/gtest.h>

@@ -2,10 +2,10 @@
 
 #include "reference_frames.hpp"
 
-#include "imud/drivers/ximu3/assembler.hpp"
-#include "imud/drivers/ximu3/decoder.hpp"
+#include "ximu3/assembler.hpp"
+#include "ximu3/decoder.hpp"
 #include "imud/drivers/ximu3/encoder.hpp"
-#include "imud/drivers/ximu3/framer.hpp"
+#include "ximu3/framer.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "imud/drivers/mavlink/assembler.hpp"
+#include "mavlink/assembler.hpp"
 
 namespace imud::drivers::mavlink {
 

@@ -5,7 +5,7 @@
 // compid, msgid) given in the options, or else the first IMU message it sees; the others are
 // counted and ignored. Device times are unwrapped (time_boot_ms is a u32 that wraps after 49 days).
 
-#include "imud/drivers/mavlink/decoder.hpp"
+#include "mavlink/decoder.hpp"
 #include "imud/drivers/tick_unwrapper.hpp"
 #include "imud/fusion/imu_sample.hpp"
 

@@ -1,7 +1,7 @@
-#include "imud/drivers/mavlink/decoder.hpp"
+#include "mavlink/decoder.hpp"
 
 #include "imud/drivers/byte_order.hpp"
-#include "imud/drivers/mavlink/crc.hpp"
+#include "mavlink/crc.hpp"
 #include "imud/fusion/imu_sample.hpp"
 
 #include <algorithm>

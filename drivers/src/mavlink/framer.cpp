@@ -1,8 +1,8 @@
-#include "imud/drivers/mavlink/framer.hpp"
+#include "mavlink/framer.hpp"
 
 #include "imud/drivers/byte_order.hpp"
-#include "imud/drivers/mavlink/crc.hpp"
-#include "imud/drivers/mavlink/decoder.hpp"
+#include "mavlink/crc.hpp"
+#include "mavlink/decoder.hpp"
 
 namespace imud::drivers::mavlink {
 

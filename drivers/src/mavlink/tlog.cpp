@@ -1,6 +1,6 @@
 #include "imud/drivers/tlog.hpp"
 
-#include "imud/drivers/mavlink/decoder.hpp"
+#include "mavlink/decoder.hpp"
 
 #include <memory>
 

@@ -1,4 +1,4 @@
-#include "imud/drivers/protocol_detector.hpp"
+#include "imud/drivers/serial/protocol_detector.hpp"
 
 namespace imud::drivers {
 
@@ -6,17 +6,16 @@ ProtocolDetector::ProtocolDetector(const ProtocolOptions& options) : options_(op
 
 void ProtocolDetector::reset() {
   candidates_.clear();
-  for (const auto p : {Protocol::witmotion, Protocol::mavlink, Protocol::ximu3})
-    candidates_.push_back(make_sample_decoder(p, options_));
+  for (const auto* p : serial_protocols()) candidates_.push_back(make_sample_decoder(*p, options_));
   winner_.reset();
   bytes_seen_ = 0;
   streaks_.assign(candidates_.size(), Streak{});
 }
 
-std::optional<Protocol> ProtocolDetector::feed(std::span<const std::uint8_t> bytes, std::int64_t host_receive_ns) {
+const SerialProtocol* ProtocolDetector::feed(std::span<const std::uint8_t> bytes, std::int64_t host_receive_ns) {
   if (winner_) {
     if (candidates_[*winner_]) candidates_[*winner_]->feed(bytes, host_receive_ns);
-    return candidates_[*winner_] ? std::optional(candidates_[*winner_]->protocol()) : std::nullopt;
+    return candidates_[*winner_] ? &candidates_[*winner_]->protocol() : nullptr;
   }
   for (std::size_t i = 0; i < bytes.size(); ++i) {
     ++bytes_seen_;
@@ -26,9 +25,7 @@ std::optional<Protocol> ProtocolDetector::feed(std::span<const std::uint8_t> byt
       // them starts the count again (noise makes those; a device's stream hardly ever).
       const auto& counters = candidates_[c]->counters();
       Streak& streak = streaks_[c];
-      // MAVLink's CRC-16 is strong, but a stream holds messages of ids imud cannot check, whose
-      // bytes are scanned for starts that then fail their CRC: there only the distance counts.
-      const bool weak_check = candidates_[c]->protocol() != Protocol::mavlink;
+      const bool weak_check = candidates_[c]->protocol().weak_check;
       const std::uint64_t faults =
           weak_check ? counters.decode_errors + candidates_[c]->framer_counters().bad_checksums : 0;
       if (faults != streak.faults || ++streak.bytes_since_valid > kMaxBytesBetweenFrames) {
@@ -43,11 +40,11 @@ std::optional<Protocol> ProtocolDetector::feed(std::span<const std::uint8_t> byt
       if (streak.in_a_row >= kFramesToDecide) {
         winner_ = c;
         candidates_[c]->feed(bytes.subspan(i + 1), host_receive_ns);  // the rest goes to the winner only
-        return candidates_[c]->protocol();
+        return &candidates_[c]->protocol();
       }
     }
   }
-  return std::nullopt;
+  return nullptr;
 }
 
 std::unique_ptr<SampleDecoder> ProtocolDetector::take_decoder() {

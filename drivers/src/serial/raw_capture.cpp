@@ -1,6 +1,6 @@
 #include "imud/drivers/raw_capture.hpp"
 
-#include "imud/drivers/serial_source.hpp"
+#include "imud/drivers/serial/serial_source.hpp"
 #include "imud/drivers/tlog.hpp"
 
 #include <spdlog/spdlog.h>
@@ -63,7 +63,7 @@ RawCaptureSource::RawCaptureSource(std::string uri_text, const std::string& path
   if (!file_)  // not a mistake in the configuration: a file that is not there (yet) is retried
     throw std::runtime_error("device '" + uri_ + "': cannot open " + path + ": " + std::strerror(errno));
   if (format_ == CaptureFormat::tlog) {
-    decoder_ = make_sample_decoder(Protocol::mavlink, protocol_options_);
+    decoder_ = make_sample_decoder("mavlink", protocol_options_);
     return;
   }
   std::string header;
@@ -82,7 +82,7 @@ RawCaptureSource::RawCaptureSource(std::string uri_text, const std::string& path
       header.substr(kRawCaptureMagic.size(),
                     note == std::string::npos ? std::string::npos : note - kRawCaptureMagic.size());
   // The protocol and its options as the live device was opened with them.
-  std::optional<Protocol> protocol;
+  const SerialProtocol* protocol = nullptr;
   const DeviceUri recorded = parse_device_uri(recorded_uri_);
   if (recorded.scheme == "serial") {
     const SerialSourceOptions serial = parse_serial_options(recorded);
@@ -98,7 +98,7 @@ RawCaptureSource::RawCaptureSource(std::string uri_text, const std::string& path
 RawCaptureSource::~RawCaptureSource() = default;
 
 std::string RawCaptureSource::driver() const {
-  return decoder_ ? std::string(protocol_name(decoder_->protocol())) : std::string("replay");
+  return decoder_ ? std::string(decoder_->protocol().name) : std::string("replay");
 }
 
 bool RawCaptureSource::next_record() {
@@ -173,10 +173,10 @@ ReadStatus RawCaptureSource::read(fusion::ImuSample& sample, std::chrono::millis
     if (decoder_) {
       decoder_->feed(record_, record_ns_);
     } else if (detector_) {
-      if (const auto p = detector_->feed(record_, record_ns_)) {
+      if (const SerialProtocol* p = detector_->feed(record_, record_ns_)) {
         decoder_ = detector_->take_decoder();
         detector_.reset();
-        replay_log()->info("{}: protocol detected: {}", uri_, protocol_name(*p));
+        replay_log()->info("{}: protocol detected: {}", uri_, p->name);
       }
     }
     watch_.on_bytes(record_.size(), record_ns_);

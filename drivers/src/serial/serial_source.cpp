@@ -1,4 +1,4 @@
-#include "imud/drivers/serial_source.hpp"
+#include "imud/drivers/serial/serial_source.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -50,10 +50,10 @@ SerialSourceOptions parse_serial_options(const DeviceUri& uri) {
   }
   const std::string protocol = uri.param("protocol").value_or("auto");
   if (protocol != "auto") {
-    o.protocol = parse_protocol(protocol);
+    o.protocol = find_serial_protocol(protocol);
     if (!o.protocol)
-      throw std::invalid_argument("device '" + uri.text + "': protocol=" + protocol +
-                                  " (known: witmotion, mavlink, ximu3, auto)");
+      throw std::invalid_argument("device '" + uri.text + "': protocol=" + protocol + " (known: " +
+                                  serial_protocol_names() + ", auto)");
   }
   o.protocol_options = parse_protocol_options(uri);
   return o;
@@ -63,13 +63,13 @@ SerialSource::SerialSource(std::string uri_text, SerialSourceOptions options, Op
     : uri_(std::move(uri_text)), options_(std::move(options)), opener_(std::move(opener)), backoff_(options_.first_backoff) {
   if (options_.protocol) {
     decoder_ = make_sample_decoder(*options_.protocol, options_.protocol_options);
-    protocol_ = static_cast<int>(*options_.protocol);
+    protocol_ = options_.protocol;
   }
 }
 
 std::string SerialSource::driver() const {
-  const int p = protocol_.load();
-  return p < 0 ? "serial" : std::string(protocol_name(static_cast<Protocol>(p)));
+  const SerialProtocol* p = protocol_.load();
+  return p ? std::string(p->name) : "serial";
 }
 
 void SerialSource::try_open(std::chrono::steady_clock::time_point now) {
@@ -93,7 +93,7 @@ void SerialSource::try_open(std::chrono::steady_clock::time_point now) {
   if (!options_.protocol) {  // auto: detect afresh, a different device may have been plugged in
     decoder_.reset();
     detector_.emplace(options_.protocol_options);
-    protocol_ = -1;
+    protocol_ = nullptr;
   }
   watch_.reset();
   diagnosis_.reset();
@@ -120,10 +120,10 @@ void SerialSource::watch_stream(std::size_t n, std::int64_t host_ns) {
   if (bytes_since_valid_ >= kRedetectBytes &&
       host_ns - last_valid_ns_ >= std::chrono::duration_cast<std::chrono::nanoseconds>(kRedetectAfter).count()) {
     serial_log()->warn("{}: no valid {} frame in the last {} bytes; detecting the protocol again", uri_,
-                       protocol_name(decoder_->protocol()), bytes_since_valid_);
+                       decoder_->protocol().name, bytes_since_valid_);
     decoder_.reset();
     detector_.emplace(options_.protocol_options);
-    protocol_ = -1;
+    protocol_ = nullptr;
   }
 }
 
@@ -180,14 +180,14 @@ ReadStatus SerialSource::read(fusion::ImuSample& sample, std::chrono::millisecon
     if (decoder_) {
       decoder_->feed(bytes, host_ns);
     } else if (detector_) {
-      if (const auto p = detector_->feed(bytes, host_ns)) {
+      if (const SerialProtocol* p = detector_->feed(bytes, host_ns)) {
         decoder_ = detector_->take_decoder();
         detector_.reset();
-        protocol_ = static_cast<int>(*p);
+        protocol_ = p;
         valid_frames_seen_ = decoder_->counters().valid_frames;
         bytes_since_valid_ = 0;
         last_valid_ns_ = host_ns;
-        serial_log()->info("{}: protocol detected: {} after {} bytes", uri_, protocol_name(*p), watch_.bytes() + n);
+        serial_log()->info("{}: protocol detected: {} after {} bytes", uri_, p->name, watch_.bytes() + n);
       }
     }
     watch_stream(n, host_ns);

@@ -1,8 +1,9 @@
 #include "imud/drivers/stream_diagnosis.hpp"
 
-#include "imud/drivers/protocol_detector.hpp"
+#include "imud/drivers/serial/protocol_detector.hpp"
 
 #include <cstdio>
+#include <vector>
 
 namespace imud::drivers {
 
@@ -23,22 +24,29 @@ StreamDiagnosis diagnose_stream(const SampleDecoder* decoder, const ProtocolDete
   d.seconds = seconds;
   d.bytes_per_s = seconds > 0 ? static_cast<double>(bytes) / seconds : 0.0;
   if (decoder) {
-    d.protocol = std::string(protocol_name(decoder->protocol()));
+    d.protocol = std::string(decoder->protocol().name);
     add_counts(d, *decoder);
   } else if (detector) {
     for (const auto& c : detector->candidates())
       if (c) add_counts(d, *c);
   }
   const std::string at_baud = baud ? " at " + std::to_string(*baud) + " baud" : "";
+  // The protocols the hint is about: the one in use, or every one while detecting.
+  std::vector<const SerialProtocol*> protocols;
+  if (decoder) protocols.push_back(&decoder->protocol());
+  else protocols.assign(serial_protocols().begin(), serial_protocols().end());
   if (d.valid_frames == 0) {
-    d.hint = "no valid frame of " + (d.protocol.empty() ? std::string("any protocol") : d.protocol) +
-             at_baud +
-             ": if the device is one imud speaks, its baud rate probably differs (WitMotion: 9600 or 115200, "
-             "MAVLink: 57600 or 115200, x-IMU3 over USB: any)";
+    std::string bauds;
+    for (const auto* p : protocols) bauds += (bauds.empty() ? "" : ", ") + std::string(p->name) + ": " + std::string(p->usual_baud);
+    d.hint = "no valid frame of " + (d.protocol.empty() ? std::string("any protocol") : d.protocol) + at_baud +
+             ": if the device is one imud speaks, its baud rate probably differs (" + bauds + ")";
   } else if (!d.unused_frames.empty()) {
-    d.hint =
-        "the device sends frames imud recognises but none with IMU data: enable its IMU messages "
-        "(MAVLink: HIGHRES_IMU, SCALED_IMU*, RAW_IMU; WitMotion: acceleration and angular velocity output)";
+    std::string advice;
+    for (const auto* p : protocols)
+      if (!p->enable_advice.empty())
+        advice += (advice.empty() ? "" : "; ") + std::string(p->name) + ": " + std::string(p->enable_advice);
+    d.hint = "the device sends frames imud recognises but none with IMU data: enable its IMU messages" +
+             (advice.empty() ? std::string() : " (" + advice + ")");
   }
   return d;
 }

@@ -1,4 +1,4 @@
-#include "imud/drivers/serial_port.hpp"
+#include "imud/drivers/serial/serial_port.hpp"
 
 #include "tty_baud.hpp"
 

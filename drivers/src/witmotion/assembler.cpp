@@ -1,4 +1,4 @@
-#include "imud/drivers/witmotion/assembler.hpp"
+#include "witmotion/assembler.hpp"
 
 #include <type_traits>
 

@@ -12,7 +12,7 @@
 // The Bluetooth family's 0x61 packet is a whole sample by itself; its magnetometer comes in register
 // replies (0x71), each attached to the next sample.
 
-#include "imud/drivers/witmotion/decoder.hpp"
+#include "witmotion/decoder.hpp"
 #include "imud/fusion/imu_sample.hpp"
 
 #include <cstdint>

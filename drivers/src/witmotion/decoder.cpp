@@ -1,4 +1,4 @@
-#include "imud/drivers/witmotion/decoder.hpp"
+#include "witmotion/decoder.hpp"
 
 #include "imud/drivers/byte_order.hpp"
 #include "imud/fusion/imu_sample.hpp"

@@ -1,6 +1,6 @@
-#include "imud/drivers/witmotion/framer.hpp"
+#include "witmotion/framer.hpp"
 
-#include "imud/drivers/witmotion/decoder.hpp"
+#include "witmotion/decoder.hpp"
 
 namespace imud::drivers::witmotion {
 

@@ -1,4 +1,4 @@
-#include "imud/drivers/ximu3/assembler.hpp"
+#include "ximu3/assembler.hpp"
 
 namespace imud::drivers::ximu3 {
 

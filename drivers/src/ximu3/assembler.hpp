@@ -5,7 +5,7 @@
 // Timestamps are the device's µs counter, unwrapped as a 64-bit counter.
 
 #include "imud/drivers/tick_unwrapper.hpp"
-#include "imud/drivers/ximu3/decoder.hpp"
+#include "ximu3/decoder.hpp"
 #include "imud/fusion/imu_sample.hpp"
 
 #include <optional>

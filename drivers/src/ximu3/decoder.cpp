@@ -1,4 +1,4 @@
-#include "imud/drivers/ximu3/decoder.hpp"
+#include "ximu3/decoder.hpp"
 
 #include "imud/drivers/byte_order.hpp"
 #include "imud/fusion/imu_sample.hpp"

@@ -1,4 +1,4 @@
-#include "imud/drivers/ximu3/framer.hpp"
+#include "ximu3/framer.hpp"
 
 #include <algorithm>
 

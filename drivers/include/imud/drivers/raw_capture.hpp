@@ -15,8 +15,8 @@
 // capture time in or at its end, in the log and in no_samples().
 
 #include "imud/drivers/device_uri.hpp"
-#include "imud/drivers/protocol.hpp"
-#include "imud/drivers/protocol_detector.hpp"
+#include "imud/drivers/serial/sample_decoder.hpp"
+#include "imud/drivers/serial/protocol_detector.hpp"
 #include "imud/drivers/replay_source.hpp"
 #include "imud/drivers/source.hpp"
 #include "imud/drivers/stream_diagnosis.hpp"

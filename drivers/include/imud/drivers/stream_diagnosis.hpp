@@ -5,7 +5,7 @@
 // packet types it does not decode, …), and a hint when no frame of any protocol was found (a baud
 // rate that does not match the device's turns every byte into garbage).
 
-#include "imud/drivers/protocol.hpp"
+#include "imud/drivers/serial/sample_decoder.hpp"
 
 #include <cstdint>
 #include <optional>

@@ -6,12 +6,14 @@
 // MAVLink; for WitMotion frames its framer has already seen follow one another back to back,
 // witmotion/framer.hpp; lines that decode for x-IMU3). Bytes are
 // fed one at a time so "first" is exact when two protocols share a stream. The winner's decoder is
-// handed over with its state, so no sample is lost.
+// handed over with its state, so no sample is lost. Which checks are weak is each protocol's
+// SerialProtocol::weak_check.
 
-#include "imud/drivers/protocol.hpp"
+#include "imud/drivers/serial/sample_decoder.hpp"
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace imud::drivers {
@@ -23,8 +25,8 @@ class ProtocolDetector {
 
   explicit ProtocolDetector(const ProtocolOptions& options = {});
 
-  /// Returns the protocol once decided (and on every later call).
-  std::optional<Protocol> feed(std::span<const std::uint8_t> bytes, std::int64_t host_receive_ns);
+  /// Returns the protocol once decided (and on every later call), nullptr before.
+  const SerialProtocol* feed(std::span<const std::uint8_t> bytes, std::int64_t host_receive_ns);
   /// The winner's decoder (with the samples it has already made); call once, after a decision.
   std::unique_ptr<SampleDecoder> take_decoder();
   void reset();

@@ -1,5 +1,5 @@
 #pragma once
-// serial:PATH?baud=115200&protocol=witmotion|mavlink|ximu3|auto[&protocol options] — an IMU on a
+// serial:PATH?baud=115200&protocol=NAME|auto[&protocol options] (NAME: serial_protocol.hpp's table) — an IMU on a
 // serial port (PATH may be a udev symlink). read() runs the transport, framer and decoder on the
 // caller's (reader) thread.
 //
@@ -16,9 +16,9 @@
 
 #include "imud/drivers/device_uri.hpp"
 #include "imud/drivers/log_budget.hpp"
-#include "imud/drivers/protocol.hpp"
-#include "imud/drivers/protocol_detector.hpp"
-#include "imud/drivers/serial_port.hpp"
+#include "imud/drivers/serial/sample_decoder.hpp"
+#include "imud/drivers/serial/protocol_detector.hpp"
+#include "imud/drivers/serial/serial_port.hpp"
 #include "imud/drivers/source.hpp"
 #include "imud/drivers/stream_diagnosis.hpp"
 
@@ -34,7 +34,7 @@ namespace imud::drivers {
 struct SerialSourceOptions {
   std::string path;
   SerialSettings settings;
-  std::optional<Protocol> protocol;  // nullopt: auto
+  const SerialProtocol* protocol = nullptr;  // nullptr: auto
   ProtocolOptions protocol_options;
   std::chrono::milliseconds first_backoff{100};
   std::chrono::milliseconds max_backoff{5000};
@@ -79,7 +79,7 @@ class SerialSource final : public Source {
   std::unique_ptr<Transport> transport_;
   std::unique_ptr<SampleDecoder> decoder_;
   std::optional<ProtocolDetector> detector_;
-  std::atomic<int> protocol_{-1};  // Protocol once known; driver() may be called from other threads
+  std::atomic<const SerialProtocol*> protocol_{nullptr};  // once known; driver() may be called from other threads
   std::atomic<bool> connected_{false};
   RawSink raw_sink_;
   std::atomic<std::uint64_t> opens_{0};

@@ -2,7 +2,7 @@
 // WitMotion standard protocol encoder, for the simulator as a device: the inverse of decode() with
 // the same ranges. Values beyond the range saturate, as on the device.
 
-#include "imud/drivers/witmotion/decoder.hpp"
+#include "witmotion/decoder.hpp"
 #include "imud/fusion/imu_sample.hpp"
 
 #include <array>
