@@ -5,6 +5,7 @@ add_library(imud_drivers
   src/sim_source.cpp
   src/tick_unwrapper.cpp
   src/host_time_smoother.cpp
+  src/sim_attitude.cpp
   # Serial protocols: one folder each (framer, pure decoder, assembler, encoder, and protocol.cpp: its
   # entry in the table src/serial/serial_protocols.cpp).
   src/witmotion/framer.cpp
@@ -23,6 +24,15 @@ add_library(imud_drivers
   src/ximu3/assembler.cpp
   src/ximu3/encoder.cpp
   src/ximu3/protocol.cpp
+  src/bno08x_rvc/framer.cpp
+  src/bno08x_rvc/decoder.cpp
+  src/bno08x_rvc/assembler.cpp
+  src/bno08x_rvc/encoder.cpp
+  src/bno08x_rvc/protocol.cpp
+  src/vectornav/framer.cpp
+  src/vectornav/decoder.cpp
+  src/vectornav/encoder.cpp
+  src/vectornav/protocol.cpp
   # Serial transport, the protocol table and detection, the source.
   src/serial/serial_protocols.cpp
   src/serial/option_text.cpp

@@ -228,6 +228,16 @@ void write_att(Out& out, const std::string& device, const fusion::Estimate& e, W
   out.flags("imud_flags", e.status);
   out.integer("imud_t_ns", e.timestamp_ns);
   if (t_in_ns) out.integer("imud_t_in_ns", *t_in_ns);
+  if (e.device_q_world_body) {  // the device's own estimate, in the same frame convention as imud's
+    const Quat d = quat_in_frame(e.device_q_world_body->normalized(), frame);
+    const auto da = fusion::euler_from_quat(kZyx, d);
+    if (d.coeffs().allFinite()) {
+      out.nums("device_quat", std::array<double, 4>{d.w(), d.x(), d.y(), d.z()});
+      out.num("device_roll", da.angles_rad[2] * kDegPerRad);
+      out.num("device_pitch", da.angles_rad[1] * kDegPerRad);
+      out.num("device_yaw", da.angles_rad[0] * kDegPerRad);
+    }
+  }
 }
 
 template <typename Out>

@@ -166,6 +166,10 @@ std::optional<Estimate> Tracker::update(const ImuSample& raw) {
   e.omega_body_rad_s = s.gyro_rad_s - e.gyro_bias_rad_s;
   if (accel) e.accel_m_s2 = *accel;
   if (mag) e.mag_uT = *mag;
+  if (const auto& d = raw.device_q_world_body_wxyz) {  // passed through beside imud's own: q_world_sensor · R_sensor_body
+    const Quat q_world_sensor((*d)[0], (*d)[1], (*d)[2], (*d)[3]);  // w, x, y, z
+    e.device_q_world_body = remap_identity_ ? q_world_sensor : Quat(q_world_sensor * Quat(config_.axis_remap.matrix().transpose()));
+  }
   e.status = status;
   return e;
 }

@@ -137,5 +137,67 @@ TEST(SerialE2e, MavlinkSimulatorOverAPtyIsTrackedAgainstTruthAndSurvivesAnUnplug
   EXPECT_NE(log.find("device gone"), std::string::npos) << log;
 }
 
+
+/// `imuctl sim turntable --pty PROTOCOL --rate 100` read by imud with protocol=auto: the protocol is
+/// detected, and imud's estimate follows the device's own attitude (device_quat, in the same ATT
+/// objects: the simulator's orientation as its encoder integrated it). Returns the inclination RMSE.
+double track_device_attitude(const std::string& protocol) {
+  ScratchDir dir("serial_e2e_" + protocol);
+  const std::string link = dir.file("tty");
+  ImudProcess sim(imuctl_binary(),
+                  {"sim", "turntable", "--pty", protocol, "--link", link, "--seed", "11", "--rate", "100"},
+                  dir.file("sim.log"));
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!fs::is_symlink(link) && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(20ms);
+  EXPECT_TRUE(fs::is_symlink(link)) << sim.log();
+
+  const std::string uri = "serial:" + link + "?baud=115200";  // protocol=auto
+  ImudProcess imud({"--device", uri, "--listen", "127.0.0.1:0"}, dir.file("imud.log"));
+  const auto port = imud.wait_for_port();
+  EXPECT_NE(port, 0) << imud.log();
+  if (port == 0) return 1e9;
+  Client c(port);
+  c.send("?WATCH={\"enable\":true,\"json\":true,\"rate\":50};");
+  std::vector<fusion::StampedOrientation> estimates, device;
+  std::int64_t first_ns = -1;
+  while (true) {
+    const json att = c.next_of("ATT", 60s);
+    if (!att.is_object() || !att.contains("device_quat")) {
+      ADD_FAILURE() << att.dump() << imud.log();
+      return 1e9;
+    }
+    const auto t_ns = att["imud_t_ns"].get<std::int64_t>();
+    if (initializing(att)) continue;
+    if (first_ns < 0) first_ns = t_ns;
+    estimates.push_back({t_ns, att_quaternion(att)});
+    const auto& d = att["device_quat"];
+    device.push_back({t_ns, fusion::Quat(d[0].get<double>(), d[1].get<double>(), d[2].get<double>(),
+                                         d[3].get<double>())});
+    if (t_ns - first_ns >= 3'000'000'000) break;
+  }
+  EXPECT_GE(estimates.size(), 100u);
+  EXPECT_NE(imud.log().find("protocol detected: " + protocol), std::string::npos) << imud.log();
+  const auto errors = fusion::compare_trajectories(estimates, device, {}, 0);
+  EXPECT_EQ(errors.matched, estimates.size());
+  std::printf("pty %s: imud vs the device's own attitude over %zu estimates: inclination %.3f, heading %.3f deg RMSE\n",
+              protocol.c_str(), errors.matched, errors.inclination_rmse_deg, errors.heading_rmse_deg);
+  sim.signal(SIGTERM);
+  imud.signal(SIGTERM);
+  EXPECT_EQ(imud.wait_exit(), 0) << imud.log();
+  return errors.inclination_rmse_deg;
+}
+
+TEST(SerialE2e, Bno08xRvcSimulatorOverAPtyTracksTheDevicesOwnAttitude) {
+  // RVC sends orientation and acceleration, no rates: imud runs on rates derived from consecutive
+  // orientations. (Its device time is an 8-bit frame index, so it cannot be matched to the
+  // simulator's truth by time once the index has wrapped: the device's attitude is the reference.)
+  EXPECT_LT(track_device_attitude("bno08x-rvc"), 1.5);
+}
+
+TEST(SerialE2e, VectornavSimulatorOverAPtyTracksTheDevicesOwnAttitude) {
+  // $VNYMR lines carry no time: imud stamps them on arrival.
+  EXPECT_LT(track_device_attitude("vectornav"), 1.5);
+}
+
 }  // namespace
 }  // namespace imud::e2e

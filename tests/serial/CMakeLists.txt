@@ -3,6 +3,8 @@ imud_add_test_suite(imud_serial_tests
   witmotion_test.cpp
   mavlink_test.cpp
   ximu3_test.cpp
+  bno08x_rvc_test.cpp
+  vectornav_test.cpp
   tick_unwrapper_test.cpp
   host_time_smoother_test.cpp
   protocol_detector_test.cpp

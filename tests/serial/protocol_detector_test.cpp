@@ -28,6 +28,9 @@ TEST(ProtocolDetector, RecognisesEachProtocolAfterGarbage) {
   EXPECT_EQ(detect(cat({garbage, repeat(mavlink_scaled_imu(), 3)})), drivers::find_serial_protocol("mavlink"));
   EXPECT_EQ(detect(cat({garbage, repeat(ximu3_ascii_inertial(), 3)})), drivers::find_serial_protocol("ximu3"));
   EXPECT_EQ(detect(cat({garbage, repeat(kXimu3BinaryInertial, 3)})), drivers::find_serial_protocol("ximu3"));
+  EXPECT_EQ(detect(cat({garbage, rvc_frame(1, 0, 0, 0, 0, 0, 1000), rvc_frame(2, 0, 0, 0, 0, 0, 1000),
+                        kRvcDatasheetExample})),
+            drivers::find_serial_protocol("bno08x-rvc"));
 }
 
 TEST(ProtocolDetector, UndecidedOnTooFewFramesOrNoise) {

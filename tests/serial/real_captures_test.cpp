@@ -203,6 +203,8 @@ TEST(Noise, RandomBytesGiveNoWitmotionSampleAndNoProtocol) {
   }
   EXPECT_GT(passing, 0U);  // about one in 2^20 bytes: frames a single checksum would accept
   EXPECT_TRUE(decode_all("witmotion", noise).empty());
+  // BNO08x UART-RVC: 0xAA 0xAA, an 8-bit sum and the angle ranges; two frames in a row for a sample.
+  EXPECT_TRUE(decode_all("bno08x-rvc", noise).empty());
   drivers::ProtocolDetector detector;
   for (std::size_t i = 0; i < (1U << 20); i += 4096)  // detection feeds byte by byte: 1 MiB is enough
     ASSERT_FALSE(detector.feed(std::span(noise).subspan(i, 4096), 0));

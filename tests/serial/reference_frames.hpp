@@ -111,4 +111,25 @@ inline const Bytes kXimu3BinaryInertial = {
     0x00, 0x00, 0x80, 0xBF,                          // az −1.0 g
     0x0A};
 
+// BNO08x UART-RVC: the example message of the BNO080 datasheet (1000-3927, §1.3.5.2), checksum
+// 0xE7 as the datasheet gives it: index 222, yaw 0.01°, pitch −1.10°, roll 20.85°, acceleration
+// −371, −20, 977 mg.
+inline const Bytes kRvcDatasheetExample = {0xAA, 0xAA, 0xDE, 0x01, 0x00, 0x92, 0xFF, 0x25, 0x08, 0x8D,
+                                           0xFE, 0xEC, 0xFF, 0xD1, 0x03, 0x00, 0x00, 0x00, 0xE7};
+
+/// A BNO08x UART-RVC frame from its fields, the sum taken here byte by byte (bytes 2…17).
+inline Bytes rvc_frame(std::uint8_t index, std::int16_t yaw, std::int16_t pitch, std::int16_t roll, std::int16_t ax,
+                       std::int16_t ay, std::int16_t az) {
+  Bytes f = {0xAA, 0xAA, index};
+  for (const std::int16_t v : {yaw, pitch, roll, ax, ay, az}) {
+    f.push_back(static_cast<std::uint8_t>(static_cast<std::uint16_t>(v) & 0xFF));
+    f.push_back(static_cast<std::uint8_t>(static_cast<std::uint16_t>(v) >> 8));
+  }
+  f.insert(f.end(), {0, 0, 0});
+  unsigned sum = 0;
+  for (std::size_t i = 2; i < f.size(); ++i) sum += f[i];
+  f.push_back(static_cast<std::uint8_t>(sum % 256));
+  return f;
+}
+
 }  // namespace imud::serial_test

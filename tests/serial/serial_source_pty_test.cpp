@@ -5,6 +5,7 @@
 #include "imud/drivers/mavlink/encoder.hpp"
 #include "imud/drivers/open_source.hpp"
 #include "imud/drivers/pseudo_terminal.hpp"
+#include "imud/drivers/serial/serial_protocol.hpp"
 #include "imud/drivers/serial/serial_source.hpp"
 #include "witmotion/protocol.hpp"
 #include "imud/drivers/witmotion/encoder.hpp"
@@ -77,6 +78,32 @@ TEST(SerialSourcePty, MavlinkThroughASymlink) {
     EXPECT_GT(got[i].host_receive_ns, 0);
   }
   EXPECT_TRUE(dynamic_cast<SerialSource&>(*source).connected());
+}
+
+TEST(SerialSourcePty, Bno08xRvcIsDetectedThroughAPty) {
+  PseudoTerminal pty;
+  const std::string link = temp_link("imud-serial-rvc");
+  pty.create_link(link);
+  auto source = open_source(parse_device_uri("serial:" + link + "?baud=115200"));  // protocol=auto
+  const SimEncoder encode = find_sim_encoding("bno08x-rvc")->make();
+  std::vector<fusion::ImuSample> got;
+  const auto give_up = std::chrono::steady_clock::now() + 3s;
+  for (int n = 0; got.size() < 10 && std::chrono::steady_clock::now() < give_up; ++n) {
+    fusion::ImuSample s;  // level, turning at 0.5 rad/s about z, at the device's 100 Hz
+    s.timestamp_ns = n * 10'000'000LL;
+    s.gyro_rad_s = {0, 0, 0.5};
+    s.accel_m_s2 = Eigen::Vector3d(0, 0, 9.80665);
+    std::vector<std::uint8_t> bytes;
+    encode(s, bytes);
+    pty.write(bytes);
+    while (source->read(s, 5ms) == ReadStatus::sample) got.push_back(s);
+  }
+  ASSERT_GE(got.size(), 10U);
+  EXPECT_EQ(source->driver(), "bno08x-rvc");
+  for (const auto& s : got) {
+    EXPECT_NEAR(s.gyro_rad_s.z(), 0.5, 0.02);  // 0.01° per count over 10 ms: ±0.017 rad/s
+    EXPECT_TRUE(s.device_q_world_body_wxyz);
+  }
 }
 
 TEST(SerialSourcePty, MovedSymlinkAndClosedPtyReconnect) {

@@ -3,8 +3,10 @@
 
 #include "imud/drivers/serial/sample_decoder.hpp"
 
+#include "bno08x_rvc/protocol.hpp"
 #include "mavlink/protocol.hpp"
 #include "witmotion/protocol.hpp"
+#include "vectornav/protocol.hpp"
 #include "ximu3/protocol.hpp"
 
 #include <array>
@@ -16,8 +18,8 @@ namespace {
 
 // The order protocol=auto feeds them, and so which wins when two finish their third frame on the
 // same byte.
-constexpr std::array<const SerialProtocol*, 3> kProtocols = {&witmotion::kProtocol, &mavlink::kProtocol,
-                                                             &ximu3::kProtocol};
+constexpr std::array<const SerialProtocol*, 5> kProtocols = {
+    &witmotion::kProtocol, &mavlink::kProtocol, &ximu3::kProtocol, &bno08x_rvc::kProtocol, &vectornav::kProtocol};
 
 }  // namespace
 

@@ -26,6 +26,7 @@ struct Estimate {
   Vec3 gyro_bias_rad_s = Vec3::Zero();         // current bias estimate, body frame
   std::optional<Vec3> accel_m_s2;              // the sample's accelerometer (after remap)
   std::optional<Vec3> mag_uT;                  // the sample's magnetometer (after remap)
+  std::optional<Quat> device_q_world_body;     // the device's own estimate, where it sends one (after remap)
   std::uint32_t status = 0;                    // StatusFlag bits
 };
 

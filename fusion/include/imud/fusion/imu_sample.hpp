@@ -17,6 +17,9 @@ struct ImuSample {
   Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();
   std::optional<Eigen::Vector3d> accel_m_s2;  // specific force, body frame
   std::optional<Eigen::Vector3d> mag_uT;      // magnetic flux density, body frame
+  /// The device's own orientation estimate, where its protocol sends one (w, x, y, z; the world
+  /// frame is the device's: see docs/protocols.md per device). Carried beside imud's, never fused.
+  std::optional<Eigen::Vector4d> device_q_world_body_wxyz;
 };
 
 /// Standard gravity (m/s²); the world frame is ENU with gravity along −z (ROS REP 103).

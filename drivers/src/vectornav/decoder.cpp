@@ -1,0 +1,117 @@
+#include "vectornav/decoder.hpp"
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <numbers>
+
+namespace imud::drivers::vectornav {
+
+namespace {
+
+constexpr double kUtPerGauss = 100.0;  // 1 G = 100 µT (the manual gives the field in gauss)
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+std::optional<unsigned> hex(std::string_view s) {
+  unsigned v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v, 16);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+/// The sensor's x forward, y right, z down as FLU: (x, −y, −z).
+Eigen::Vector3d flu(double x, double y, double z) { return {x, -y, -z}; }
+
+/// q_ned_frd of the manual's 3-2-1 angles (yaw about down, pitch about right, roll about forward),
+/// as q_enu_flu = q_enu_ned · q_ned_frd · q_frd_flu.
+Eigen::Vector4d enu_flu(double yaw_deg, double pitch_deg, double roll_deg) {
+  const Eigen::Quaterniond q_ned_frd = Eigen::AngleAxisd(yaw_deg * kRadPerDeg, Eigen::Vector3d::UnitZ()) *
+                                       Eigen::AngleAxisd(pitch_deg * kRadPerDeg, Eigen::Vector3d::UnitY()) *
+                                       Eigen::AngleAxisd(roll_deg * kRadPerDeg, Eigen::Vector3d::UnitX());
+  const double h = std::sqrt(0.5);
+  const Eigen::Quaterniond q_enu_ned(0, h, h, 0);  // swaps x and y, flips z (its own inverse)
+  const Eigen::Quaterniond q_frd_flu(0, 1, 0, 0);  // half turn about x
+  Eigen::Quaterniond q = (q_enu_ned * q_ned_frd * q_frd_flu).normalized();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();  // the same rotation, scalar first and non-negative
+  return {q.w(), q.x(), q.y(), q.z()};
+}
+
+}  // namespace
+
+std::uint8_t xor8(std::string_view covered) {
+  std::uint8_t x = 0;
+  for (const char c : covered) x = static_cast<std::uint8_t>(x ^ static_cast<std::uint8_t>(c));
+  return x;
+}
+
+std::uint16_t crc16(std::string_view covered) {
+  std::uint16_t crc = 0;
+  for (const char c : covered) {
+    crc = static_cast<std::uint16_t>(crc ^ (static_cast<std::uint16_t>(static_cast<std::uint8_t>(c)) << 8));
+    for (int bit = 0; bit < 8; ++bit)
+      crc = static_cast<std::uint16_t>((crc & 0x8000U) ? (crc << 1) ^ 0x1021U : (crc << 1));
+  }
+  return crc;
+}
+
+bool checksum_ok(std::string_view line) {
+  const auto star = line.rfind('*');
+  if (line.empty() || line[0] != '$' || star == std::string_view::npos) return false;
+  const std::string_view covered = line.substr(1, star - 1), sum = line.substr(star + 1);
+  const auto v = hex(sum);
+  if (!v) return false;
+  if (sum.size() == 2) return *v == xor8(covered);
+  if (sum.size() == 4) return *v == crc16(covered);
+  return false;
+}
+
+Decoded<Message> decode(std::span<const std::uint8_t> bytes) {
+  const std::string_view line(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  if (line.size() > kMaxLine) return DecodeError::oversized;
+  if (line.size() < 9 || line.substr(0, 3) != "$VN") return DecodeError::bad_start;
+  const auto star = line.rfind('*');
+  if (star == std::string_view::npos) return DecodeError::truncated;
+  if (!checksum_ok(line)) return DecodeError::bad_checksum;
+  const std::string_view covered = line.substr(1, star - 1);
+  const std::string_view header = covered.substr(0, covered.find(','));
+  const bool ymr = header == "VNYMR", imu = header == "VNIMU";
+  if (!ymr && !imu) return DecodeError::unsupported_message;
+  std::array<double, 12> v{};
+  const std::size_t wanted = ymr ? 12 : 11;
+  std::size_t n = 0;
+  std::size_t at = header.size();
+  while (at < covered.size() && covered[at] == ',') {
+    ++at;
+    const auto end = std::min(covered.find(',', at), covered.size());
+    if (n >= wanted) return DecodeError::malformed;
+    std::string_view field = covered.substr(at, end - at);
+    if (!field.empty() && field[0] == '+') field.remove_prefix(1);  // from_chars takes no '+'
+    double x = 0;
+    const auto r = std::from_chars(field.data(), field.data() + field.size(), x);
+    if (r.ec != std::errc() || r.ptr != field.data() + field.size()) return DecodeError::malformed;
+    if (n < v.size()) v[n] = x;
+    ++n;
+    at = end;
+  }
+  if (n != wanted) return DecodeError::malformed;
+  for (std::size_t i = 0; i < 9 + (ymr ? 3 : 0) && i < v.size(); ++i)
+    if (!std::isfinite(v[i])) return DecodeError::non_finite;
+  Message m;
+  m.header = ymr ? "VNYMR" : "VNIMU";
+  const std::size_t o = ymr ? 3 : 0;  // VNYMR starts with yaw, pitch, roll
+  m.mag_uT = flu(v[o], v[o + 1], v[o + 2]) * kUtPerGauss;
+  m.accel_m_s2 = flu(v[o + 3], v[o + 4], v[o + 5]);
+  m.gyro_rad_s = flu(v[o + 6], v[o + 7], v[o + 8]);
+  if (ymr) m.device_q_enu_flu_wxyz = enu_flu(v[0], v[1], v[2]);
+  return m;
+}
+
+std::string describe_frame(std::span<const std::uint8_t> bytes) {
+  const std::string_view line(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  const auto comma = line.find_first_of(",*");
+  return "VectorNav " + std::string(line.substr(1, std::min<std::size_t>(comma == std::string_view::npos ? 8 : comma - 1, 8)));
+}
+
+}  // namespace imud::drivers::vectornav
