@@ -3,6 +3,8 @@ imud_add_test_suite(imud_serial_tests
   witmotion_test.cpp
   mavlink_test.cpp
   ximu3_test.cpp
+  bno08x_rvc_test.cpp
+  vectornav_test.cpp
   tick_unwrapper_test.cpp
   host_time_smoother_test.cpp
   protocol_detector_test.cpp
@@ -11,5 +13,5 @@ imud_add_test_suite(imud_serial_tests
   serial_source_pty_test.cpp
   tty_baud_test.cpp
 )
-target_link_libraries(imud_serial_tests PRIVATE imud::drivers)
+target_link_libraries(imud_serial_tests PRIVATE imud::drivers_internals)
 imud_glue_code(imud_serial_tests)

@@ -5,7 +5,9 @@
 #include "imud/drivers/mavlink/encoder.hpp"
 #include "imud/drivers/open_source.hpp"
 #include "imud/drivers/pseudo_terminal.hpp"
-#include "imud/drivers/serial_source.hpp"
+#include "imud/drivers/serial/serial_protocol.hpp"
+#include "imud/drivers/serial/serial_source.hpp"
+#include "witmotion/protocol.hpp"
 #include "imud/drivers/witmotion/encoder.hpp"
 #include "imud/drivers/ximu3/encoder.hpp"
 
@@ -78,13 +80,39 @@ TEST(SerialSourcePty, MavlinkThroughASymlink) {
   EXPECT_TRUE(dynamic_cast<SerialSource&>(*source).connected());
 }
 
+TEST(SerialSourcePty, Bno08xRvcIsDetectedThroughAPty) {
+  PseudoTerminal pty;
+  const std::string link = temp_link("imud-serial-rvc");
+  pty.create_link(link);
+  auto source = open_source(parse_device_uri("serial:" + link + "?baud=115200"));  // protocol=auto
+  const SimEncoder encode = find_sim_encoding("bno08x-rvc")->make();
+  std::vector<fusion::ImuSample> got;
+  const auto give_up = std::chrono::steady_clock::now() + 3s;
+  for (int n = 0; got.size() < 10 && std::chrono::steady_clock::now() < give_up; ++n) {
+    fusion::ImuSample s;  // level, turning at 0.5 rad/s about z, at the device's 100 Hz
+    s.timestamp_ns = n * 10'000'000LL;
+    s.gyro_rad_s = {0, 0, 0.5};
+    s.accel_m_s2 = Eigen::Vector3d(0, 0, 9.80665);
+    std::vector<std::uint8_t> bytes;
+    encode(s, bytes);
+    pty.write(bytes);
+    while (source->read(s, 5ms) == ReadStatus::sample) got.push_back(s);
+  }
+  ASSERT_GE(got.size(), 10U);
+  EXPECT_EQ(source->driver(), "bno08x-rvc");
+  for (const auto& s : got) {
+    EXPECT_NEAR(s.gyro_rad_s.z(), 0.5, 0.02);  // 0.01° per count over 10 ms: ±0.017 rad/s
+    EXPECT_TRUE(s.device_q_world_body_wxyz);
+  }
+}
+
 TEST(SerialSourcePty, MovedSymlinkAndClosedPtyReconnect) {
   const std::string link = temp_link("imud-serial-move");
   auto first = std::make_unique<PseudoTerminal>();
   first->create_link(link);
   SerialSourceOptions options;
   options.path = link;
-  options.protocol = Protocol::mavlink;
+  options.protocol = find_serial_protocol("mavlink");
   options.first_backoff = 10ms;
   SerialSource source("serial:" + link, options);
   ASSERT_GE(pump(*first, source, "mavlink", 0, 3).size(), 3U);
@@ -130,7 +158,7 @@ TEST(SerialSourcePty, WitmotionTimesAreSmoothedAndIncreasing) {
 TEST(SerialSourcePty, MissingPortTimesOutWithoutThrowing) {
   SerialSourceOptions options;
   options.path = "/dev/imud-no-such-port";
-  options.protocol = Protocol::witmotion;
+  options.protocol = find_serial_protocol("witmotion");
   SerialSource source("serial:/dev/imud-no-such-port", options);
   fusion::ImuSample s;
   EXPECT_EQ(source.read(s, 30ms), ReadStatus::timeout);
@@ -154,8 +182,8 @@ TEST(SerialSourceUri, ParametersAreChecked) {
   EXPECT_NE(error_of("serial:/dev/x?gyro_range_dps=-1").find("gyro_range_dps"), std::string::npos);
   const auto o = parse_serial_options(parse_device_uri("serial:/dev/x?baud=9600&protocol=witmotion&accel_range_g=4"));
   EXPECT_EQ(o.settings.baud, 9600);
-  EXPECT_EQ(o.protocol, Protocol::witmotion);
-  EXPECT_DOUBLE_EQ(o.protocol_options.witmotion.accel_range_g, 4.0);
+  EXPECT_EQ(o.protocol, find_serial_protocol("witmotion"));
+  EXPECT_DOUBLE_EQ(witmotion::parse_options(o.protocol_options.uri).decode.accel_range_g, 4.0);
 }
 
 }  // namespace
