@@ -26,6 +26,7 @@ pkg_check_modules(libserialport REQUIRED IMPORTED_TARGET libserialport)
 pkg_check_modules(hidapi REQUIRED IMPORTED_TARGET hidapi-hidraw)
 
 add_subdirectory(fusion)
+add_subdirectory(calib)
 add_subdirectory(formats)
 add_subdirectory(sim)
 add_subdirectory(drivers)

@@ -5,6 +5,7 @@ add_library(imud_fusion
   src/orthonormalize.cpp
   src/integrators.cpp
   src/axis_remap.cpp
+  src/sensor_calibration.cpp
   src/input_guard.cpp
   src/rest_detector.cpp
   src/filter.cpp

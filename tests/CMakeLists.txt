@@ -13,7 +13,7 @@ function(imud_add_test_suite name)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(suite fusion fusion_data formats sim serial)
+foreach(suite fusion fusion_data calib formats sim serial)
   add_subdirectory(${suite})
 endforeach()
 add_subdirectory(daemon)

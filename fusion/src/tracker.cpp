@@ -61,23 +61,30 @@ Tracker::Tracker(const TrackerConfig& config)
       rest_(config.rest),
       bias_(config.gyro_bias),
       remap_identity_(config.axis_remap.is_identity()),
+      calibration_identity_(config.calibration.is_identity()),
       startup_ns_(std::llround(config.startup_s * 1e9)) {
   if (!filter_) throw std::invalid_argument("unknown filter '" + config.filter + "'");
 }
 
 std::optional<Estimate> Tracker::update(const ImuSample& raw) {
   ++counters_.samples_in;
-  // The sample is copied only when the mounting changes it.
+  // The sample is copied only when the calibration or the mounting changes it.
+  ImuSample calibrated;
+  if (!calibration_identity_) {
+    calibrated = raw;
+    config_.calibration.apply(calibrated);
+  }
+  const ImuSample& in = calibration_identity_ ? raw : calibrated;
   ImuSample remapped;
   if (!remap_identity_) {
     const AxisRemap& r = config_.axis_remap;
-    remapped.timestamp_ns = raw.timestamp_ns;
-    remapped.host_receive_ns = raw.host_receive_ns;
-    remapped.gyro_rad_s = r.apply(raw.gyro_rad_s);
-    if (raw.accel_m_s2) remapped.accel_m_s2 = r.apply(*raw.accel_m_s2);
-    if (raw.mag_uT) remapped.mag_uT = r.apply(*raw.mag_uT);
+    remapped.timestamp_ns = in.timestamp_ns;
+    remapped.host_receive_ns = in.host_receive_ns;
+    remapped.gyro_rad_s = r.apply(in.gyro_rad_s);
+    if (in.accel_m_s2) remapped.accel_m_s2 = r.apply(*in.accel_m_s2);
+    if (in.mag_uT) remapped.mag_uT = r.apply(*in.mag_uT);
   }
-  const ImuSample& s = remap_identity_ ? raw : remapped;
+  const ImuSample& s = remap_identity_ ? in : remapped;
 
   const GuardVerdict v = guard_.check(s, counters_);
   if (!v.accepted) return std::nullopt;

@@ -2,7 +2,7 @@
 // One tracker per device: samples in, orientation estimates out.
 //
 // Stages, in order (docs/design.md: small pieces, each tested alone):
-//   axis remap (mounting) → input rules (InputGuard: NaN, time order, gaps, saturation)
+//   sensor calibration (sensor_calibration.hpp) → axis remap (mounting) → input rules (InputGuard: NaN, time order, gaps, saturation)
 //   → rest detection and rest bias (RestDetector, GyroBiasEstimator) → bias removal
 //   → filter (integration and correction, chosen by name).
 // Initial orientation: TrackerConfig::initial_q_world_body when given, else from the first accepted
@@ -23,6 +23,7 @@
 #include "imud/fusion/integrators.hpp"
 #include "imud/fusion/layered_filter.hpp"
 #include "imud/fusion/rest_detector.hpp"
+#include "imud/fusion/sensor_calibration.hpp"
 #include "imud/fusion/tracker_counters.hpp"
 
 #include <memory>
@@ -42,6 +43,8 @@ struct TrackerConfig {
   /// Strapdown method of every filter; default coning (see integrators.hpp). The layered filter
   /// uses it only with rates_are_interval_means off (it reads gyro samples as interval means).
   IntegratorKind integrator = IntegratorKind::coning;
+  /// Magnetometer and accelerometer calibration, in sensor axes, before the mounting; default none.
+  SensorCalibration calibration;
   /// Mounting: body axes from sensor axes (see axis_remap.hpp); default identity.
   AxisRemap axis_remap;
   /// Given initial orientation; nullopt: from the first accelerometer (and magnetometer) reading.
@@ -94,6 +97,7 @@ class Tracker {
   TrackerCounters counters_;
   bool initialized_ = false;
   bool remap_identity_ = true;
+  bool calibration_identity_ = true;
   bool start_rest_done_ = false;  // the start-up rest (if any) has re-anchored the orientation
   std::optional<Vec3> last_mag_uT_;  // the last usable field reading (body), forgotten at a gap
   bool awaiting_field_ = false;  // initialized without a field reading: the first one sets heading

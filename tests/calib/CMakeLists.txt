@@ -1,0 +1,12 @@
+# Calibration fits on synthetic data with known errors, and on BROAD with a known distortion.
+imud_add_test_suite(imud_calib_tests
+  ellipsoid_fit_test.cpp
+  sphere_coverage_test.cpp
+  mag_calibration_test.cpp
+)
+target_link_libraries(imud_calib_tests PRIVATE imud::calib imud::fusion)
+
+imud_add_test_suite(imud_calib_broad_tests
+  distorted_broad_test.cpp
+)
+target_link_libraries(imud_calib_broad_tests PRIVATE imud::calib imud::fusion imud::formats)
