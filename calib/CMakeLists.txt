@@ -4,6 +4,8 @@ add_library(imud_calib
   src/sphere_coverage.cpp
   src/norm_fit.cpp
   src/mag_calibration.cpp
+  src/accel_calibration.cpp
+  src/allan_deviation.cpp
 )
 add_library(imud::calib ALIAS imud_calib)
 target_include_directories(imud_calib PUBLIC include)

@@ -110,6 +110,37 @@ class Reader {
     }
   }
 
+  /// [x, y, z] with every component in `range`.
+  fusion::Vec3 vector3(const toml::node& node, const std::string& key, const formats::ValidRange& range) const {
+    const auto* a = node.as_array();
+    if (!a || a->size() != 3) fail(node.source(), key, "expected [x, y, z]");
+    fusion::Vec3 v;
+    for (std::size_t i = 0; i < 3; ++i) v[static_cast<Eigen::Index>(i)] = number(*a->get(i), key, range);
+    return v;
+  }
+
+  /// [[a, b, c], [d, e, f], [g, h, i]] (rows), a matrix that keeps handedness (det > 0).
+  fusion::Mat3 matrix3(const toml::node& node, const std::string& key) const {
+    const auto* a = node.as_array();
+    if (!a || a->size() != 3) fail(node.source(), key, "expected three rows, [[a, b, c], [d, e, f], [g, h, i]]");
+    fusion::Mat3 m;
+    for (std::size_t r = 0; r < 3; ++r) m.row(static_cast<Eigen::Index>(r)) = vector3(*a->get(r), key, closed(-10.0, 10.0));
+    if (!(m.determinant() > 1e-6)) fail(node.source(), key, "the matrix must be invertible and keep handedness (det > 0)");
+    return m;
+  }
+
+  /// [device.calibration]: the block `imuctl calibrate mag|accel` prints (sensor_calibration.hpp).
+  void calibration(const toml::table& t, const std::string& p, fusion::SensorCalibration& c) const {
+    check_keys(t, p, {"mag_hard_iron_uT", "mag_soft_iron", "accel_offset_m_s2", "accel_matrix"});
+    for (const auto& [k, n] : t) {
+      const std::string key = p + std::string(k.str());
+      if (k == "mag_hard_iron_uT") c.mag_hard_iron_uT = vector3(n, key, closed(-1e4, 1e4));
+      if (k == "mag_soft_iron") c.mag_soft_iron = matrix3(n, key);
+      if (k == "accel_offset_m_s2") c.accel_offset_m_s2 = vector3(n, key, closed(-100.0, 100.0));
+      if (k == "accel_matrix") c.accel_matrix = matrix3(n, key);
+    }
+  }
+
   /// [device.layered] and its [bias] and [mag] tables: the names, units and ranges of
   /// layered_settings() (the same table `imuctl fuse --layered.NAME` reads).
   void layered(const toml::table& t, const std::string& p, const std::string& sub,
@@ -141,7 +172,7 @@ class Reader {
     check_keys(t, p,
                {"uri", "name", "filter", "integrator", "axis_remap", "initial_q_world_body",
                 "gap_threshold_s", "startup_s", "gyro_range_rad_s", "accel_range_m_s2", "mag_range_uT",
-                "complementary", "rest", "gyro_bias", "latency_s", "layered"});
+                "complementary", "rest", "gyro_bias", "latency_s", "layered", "calibration"});
     DeviceConfig d;
     auto& tc = d.tracker;
     const auto* uri = t.get("uri");
@@ -189,6 +220,7 @@ class Reader {
       if (k == "mag_range_uT") tc.mag_range_uT = number(n, key, kSensorRange_uT);
       if (k == "complementary") complementary(table(n, key), key + ".", tc.complementary);
       if (k == "layered") layered(table(n, key), key + ".", "", tc.layered);
+      if (k == "calibration") calibration(table(n, key), key + ".", tc.calibration);
       if (k == "rest") {
         const auto& r = table(n, key);
         check_keys(r, key + ".", {"gyro_threshold_rad_s", "accel_threshold_m_s2", "max_bias_rad_s", "min_duration_s",

@@ -3,6 +3,8 @@ imud_add_test_suite(imud_calib_tests
   ellipsoid_fit_test.cpp
   sphere_coverage_test.cpp
   mag_calibration_test.cpp
+  accel_calibration_test.cpp
+  allan_deviation_test.cpp
 )
 target_link_libraries(imud_calib_tests PRIVATE imud::calib imud::fusion)
 

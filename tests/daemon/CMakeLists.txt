@@ -2,6 +2,7 @@ imud_add_test_suite(imud_daemon_tests
   gpsd_protocol_test.cpp
   report_test.cpp
   config_test.cpp
+  config_calibration_test.cpp
   server_test.cpp
   session_timeline_test.cpp
   log_budget_test.cpp
