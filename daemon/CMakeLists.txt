@@ -58,9 +58,14 @@ add_executable(imuctl
   imuctl/cmd_watch.cpp
   imuctl/cmd_dump.cpp
   imuctl/cmd_hid.cpp
+  imuctl/cmd_calibrate.cpp
+  imuctl/sample_file.cpp
+  imuctl/calibration_block.cpp
+  imuctl/cmd_allan.cpp
+  imuctl/allan_plot.cpp
   imuctl/stop_signal.cpp
 )
-target_link_libraries(imuctl PRIVATE imud_build_info imud_daemon_core imud::sim imud::formats imud::fusion CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(imuctl PRIVATE imud_build_info imud_daemon_core imud::calib imud::sim imud::formats imud::fusion CLI11::CLI11 spdlog::spdlog)
 imud_target_defaults(imuctl)
 # One translation unit for all commands: each includes CLI11, which is header-only, so its code was
 # compiled (and, under the sanitizers, instrumented) once per command file.

@@ -15,6 +15,8 @@ void add_eval_command(CLI::App& app);
 void add_watch_command(CLI::App& app);
 void add_dump_command(CLI::App& app);
 void add_hid_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
+void add_allan_command(CLI::App& app);
 
 /// The process exit code a subcommand asked for (0 by default).
 int& exit_code();

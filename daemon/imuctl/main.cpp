@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   imud::imuctl::add_watch_command(app);
   imud::imuctl::add_dump_command(app);
   imud::imuctl::add_hid_command(app);
+  imud::imuctl::add_calibrate_command(app);
+  imud::imuctl::add_allan_command(app);
   app.set_version_flag("--version", imud::build_info::version_text("imuctl"), imud::build_info::kVersionFlagHelp);
   // The device URIs under the help of imuctl and of its HID commands, a pointer to them elsewhere.
   const std::string devices(imud::build_info::device_uris());
