@@ -6,6 +6,7 @@ imud_add_test_suite(imud_e2e_tests
   recording_e2e_test.cpp
   lifecycle_e2e_test.cpp
   imuctl_e2e_test.cpp
+  calibrate_e2e_test.cpp
   serial_e2e_test.cpp
   golden_e2e_test.cpp
   serial_input_e2e_test.cpp
