@@ -67,6 +67,7 @@ ImuModel::ImuModel(const ImuParams& params)
       gyro_noise_(splitmix64(params.seed ^ 0x02)),
       accel_noise_(splitmix64(params.seed ^ 0x03)),
       mag_noise_(splitmix64(params.seed ^ 0x04)),
+      duplicate_engine_(splitmix64(params.seed ^ 0x05)),
       gyro_bias_(params.gyro.bias),
       accel_bias_(params.accel.bias),
       mag_bias_(params.mag.bias) {
@@ -74,6 +75,16 @@ ImuModel::ImuModel(const ImuParams& params)
     throw std::invalid_argument("IMU rate must be > 0 Hz");
   if (params.interval_mean_points < 0 || params.interval_mean_points > 1000)
     throw std::invalid_argument("IMU interval_mean_points must be in 0..1000");
+  for (const SensorErrorParams* p : {&params.gyro, &params.accel, &params.mag})
+    if (p->hold < 1 || p->hold > 1000) throw std::invalid_argument("IMU sensor hold must be in 1..1000");
+  if (!(params.duplicate_row_probability >= 0.0 && params.duplicate_row_probability < 1.0))
+    throw std::invalid_argument("IMU duplicate_row_probability must be in [0, 1)");
+}
+
+bool ImuModel::duplicate_row() {
+  if (params_.ideal || params_.duplicate_row_probability <= 0.0) return false;
+  const double u = static_cast<double>(duplicate_engine_() >> 11) * 0x1.0p-53;
+  return u < params_.duplicate_row_probability;
 }
 
 std::int64_t ImuModel::next_sample_time_ns() {
@@ -107,6 +118,23 @@ fusion::Vec3 ImuModel::corrupt(const SensorErrorParams& p, fusion::Vec3& bias, G
   return m;
 }
 
+fusion::Vec3 ImuModel::read(const SensorErrorParams& p, Hold& hold, fusion::Vec3& bias, GaussianStream& noise,
+                            const fusion::Vec3& truth, std::int64_t timestamp_ns) {
+  ++hold.rows;
+  hold.truth_sum += truth;
+  if (hold.has_reading && hold.rows < p.hold) return hold.reading;
+  // Interval means: the rows' truths are means over their own intervals, so their mean is the mean
+  // over the whole held interval. Instantaneous: the truth at this row.
+  const fusion::Vec3 seen = params_.interval_mean_points > 0 ? fusion::Vec3(hold.truth_sum / hold.rows) : truth;
+  const double dt_s = hold.has_reading ? static_cast<double>(timestamp_ns - hold.reading_ns) * 1e-9 : 0.0;
+  hold.reading = corrupt(p, bias, noise, seen, dt_s);
+  hold.reading_ns = timestamp_ns;
+  hold.has_reading = true;
+  hold.rows = 0;
+  hold.truth_sum.setZero();
+  return hold.reading;
+}
+
 fusion::ImuSample ImuModel::measure(std::int64_t timestamp_ns, const TrueImuSignals& truth) {
   fusion::ImuSample s;
   s.timestamp_ns = timestamp_ns;
@@ -116,12 +144,10 @@ fusion::ImuSample ImuModel::measure(std::int64_t timestamp_ns, const TrueImuSign
     if (params_.with_mag) s.mag_uT = truth.mag_body_uT;
     return s;
   }
-  const double dt_s = measured_ ? static_cast<double>(timestamp_ns - last_measure_ns_) * 1e-9 : 0.0;
-  measured_ = true;
-  last_measure_ns_ = timestamp_ns;
-  s.gyro_rad_s = corrupt(params_.gyro, gyro_bias_, gyro_noise_, truth.omega_body_rad_s, dt_s);
-  s.accel_m_s2 = corrupt(params_.accel, accel_bias_, accel_noise_, truth.specific_force_body_m_s2, dt_s);
-  if (params_.with_mag) s.mag_uT = corrupt(params_.mag, mag_bias_, mag_noise_, truth.mag_body_uT, dt_s);
+  s.gyro_rad_s = read(params_.gyro, gyro_hold_, gyro_bias_, gyro_noise_, truth.omega_body_rad_s, timestamp_ns);
+  s.accel_m_s2 =
+      read(params_.accel, accel_hold_, accel_bias_, accel_noise_, truth.specific_force_body_m_s2, timestamp_ns);
+  if (params_.with_mag) s.mag_uT = read(params_.mag, mag_hold_, mag_bias_, mag_noise_, truth.mag_body_uT, timestamp_ns);
   return s;
 }
 

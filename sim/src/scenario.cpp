@@ -39,6 +39,7 @@ constexpr formats::ValidRange kSpringRange = closed(0, 1e6);      // N·m/rad an
 constexpr formats::ValidRange kFrequencyRange_Hz = closed(0, 1e4);
 constexpr formats::ValidRange kStepRange_s = closed(1e-9, 1);
 constexpr formats::ValidRange kJitterRange_s = closed(0, 1);
+constexpr formats::ValidRange kProbabilityRange = closed(0, 0.5);  // a row written twice
 // Sensor errors and ranges in the sensor's unit (rad/s, m/s², µT; per √Hz for densities).
 constexpr formats::ValidRange kSensorErrorRange = closed(0, 1e3);
 constexpr formats::ValidRange kSensorRange = above(0, 1e6);
@@ -360,6 +361,11 @@ void read_sensor(KeyReader t, SensorErrorParams& p) {
     t.check("range (largest)", p.range.maxCoeff(), kSensorRange, n);
   }
   if (auto v = t.number_in("resolution", kSensorErrorRange)) p.resolution = *v;
+  if (const toml::node* n = t.get("hold")) {
+    const auto* i = n->as_integer();
+    if (!i || i->get() < 1 || i->get() > 1000) t.fail("hold", "must be an integer in 1..1000", n);
+    p.hold = static_cast<int>(i->get());
+  }
   t.finish();
 }
 
@@ -373,6 +379,7 @@ void read_imu(KeyReader imu, Scenario& sc) {
   }
   if (auto b = imu.boolean("ideal")) p.ideal = *b;
   if (auto v = imu.number_in("timestamp_jitter", kJitterRange_s)) p.timestamp_jitter_s = *v;
+  if (auto v = imu.number_in("duplicate_rows", kProbabilityRange)) p.duplicate_row_probability = *v;
   if (auto b = imu.boolean("magnetometer")) p.with_mag = *b;
   if (const toml::node* n = imu.get("interval_mean_points")) {
     const auto* i = n->as_integer();

@@ -144,7 +144,9 @@ void Simulation::sample_due_measurements() {
     } else {
       truth = true_signals(next_sample_ns_, interpolate(next_sample_ns_));
     }
-    pending_.push_back(imu_.measure(next_sample_ns_, truth));
+    ImuRow row{imu_.measure(next_sample_ns_, truth), interpolate(next_sample_ns_).q_world_body.normalized()};
+    pending_.push_back(row);
+    if (imu_.duplicate_row()) pending_.push_back(row);
     interval_start_ns_ = next_sample_ns_;
     next_sample_ns_ = imu_.next_sample_time_ns();
     mean_points_added_ = 0;
@@ -155,7 +157,7 @@ void Simulation::sample_due_measurements() {
 
 std::optional<fusion::ImuSample> Simulation::next_imu_sample() {
   if (pending_.empty()) return std::nullopt;
-  fusion::ImuSample s = pending_.front();
+  fusion::ImuSample s = pending_.front().sample;
   pending_.pop_front();
   return s;
 }
@@ -163,6 +165,14 @@ std::optional<fusion::ImuSample> Simulation::next_imu_sample() {
 std::optional<fusion::ImuSample> Simulation::advance_to_next_imu_sample() {
   while (pending_.empty() && !finished()) step();
   return next_imu_sample();
+}
+
+std::optional<ImuRow> Simulation::advance_to_next_imu_row() {
+  while (pending_.empty() && !finished()) step();
+  if (pending_.empty()) return std::nullopt;
+  ImuRow row = pending_.front();
+  pending_.pop_front();
+  return row;
 }
 
 }  // namespace imud::sim

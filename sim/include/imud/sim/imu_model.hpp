@@ -11,7 +11,17 @@
 // Box-Muller transform (std::normal_distribution is not the same across standard libraries), one
 // stream per sensor and one for timestamp jitter, all derived from the one seed: a run is
 // reproducible across runs and machines, and changing, say, the jitter does not change the noise.
-// `ideal` bypasses all of it, including jitter: measurements equal the truth (for tests).
+// `ideal` bypasses all of it, including jitter, holds and duplicated rows: measurements equal the
+// truth (for tests).
+//
+// What loggers and low-cost parts add on top, each off by default:
+// - hold (per sensor): the sensor makes a new reading every `hold`-th row and the row repeats its
+//   last reading, bit for bit, in between (a 50 Hz gyro written out at 100 Hz: hold = 2). With
+//   interval_mean_points the new reading is the mean over all the rows it stands for;
+// - range (per sensor, per axis): readings clip there (a gyro pinned at its full scale);
+// - timestamp_jitter: each row's instant scatters around its nominal time;
+// - duplicate_row_probability: a row is written twice, identical (same timestamp, same values),
+//   as a logger that re-sends a buffer does.
 
 #include "imud/fusion/imu_sample.hpp"
 #include "imud/fusion/rotation.hpp"
@@ -30,6 +40,8 @@ struct SensorErrorParams {
   fusion::Mat3 misalignment = fusion::Mat3::Zero();  // cross-axis coupling, zero diagonal
   fusion::Vec3 range = fusion::Vec3::Constant(std::numeric_limits<double>::infinity());  // ± per axis
   double resolution = 0.0;        // one LSB; 0 = not quantized
+  /// A new reading every `hold` rows, repeated bit for bit in between; 1 = every row. Range 1..1000.
+  int hold = 1;
 };
 
 /// Bosch BMI088 gyroscope in its ±2000 °/s range (datasheet BST-BMI088-DS001, typical values):
@@ -57,6 +69,8 @@ struct ImuParams {
   /// the sample itself: what a MEMS part reports when its decimation filter averages over the output
   /// period (the first sample, with no interval before it, is instantaneous). At most 1000.
   int interval_mean_points = 0;
+  /// Probability that a row is written twice, identical; range [0, 1).
+  double duplicate_row_probability = 0.0;
   bool with_mag = true;             // emit magnetometer readings
   /// World magnetic field, µT, ENU: 20 µT north (+y) and 40 µT down (−z), roughly mid-latitude Europe
   /// (inclination ≈ 63°).
@@ -98,20 +112,35 @@ class ImuModel {
   /// previous measurement.
   fusion::ImuSample measure(std::int64_t timestamp_ns, const TrueImuSignals& truth);
 
+  /// Whether the row just measured is written a second time (duplicate_row_probability); one draw
+  /// per row from its own stream.
+  bool duplicate_row();
+
   const fusion::Vec3& gyro_bias_rad_s() const { return gyro_bias_; }
   const fusion::Vec3& accel_bias_m_s2() const { return accel_bias_; }
 
  private:
+  /// A sensor's readings between its new ones (SensorErrorParams::hold).
+  struct Hold {
+    int rows = 0;                                   // rows since its last new reading
+    fusion::Vec3 truth_sum = fusion::Vec3::Zero();  // of those rows, for the interval mean
+    fusion::Vec3 reading = fusion::Vec3::Zero();
+    std::int64_t reading_ns = 0;
+    bool has_reading = false;
+  };
   fusion::Vec3 corrupt(const SensorErrorParams& p, fusion::Vec3& bias, GaussianStream& noise,
                        const fusion::Vec3& truth, double dt_s) const;
+  /// This row's reading of one sensor: a new one every p.hold rows, else the last one.
+  fusion::Vec3 read(const SensorErrorParams& p, Hold& hold, fusion::Vec3& bias, GaussianStream& noise,
+                    const fusion::Vec3& truth, std::int64_t timestamp_ns);
 
   ImuParams params_;
   GaussianStream jitter_noise_, gyro_noise_, accel_noise_, mag_noise_;
+  std::mt19937_64 duplicate_engine_;
+  Hold gyro_hold_, accel_hold_, mag_hold_;
   fusion::Vec3 gyro_bias_, accel_bias_, mag_bias_;
   std::int64_t sample_index_ = 0;
   std::int64_t last_sample_time_ns_ = -1;
-  std::int64_t last_measure_ns_ = 0;
-  bool measured_ = false;
 };
 
 }  // namespace imud::sim

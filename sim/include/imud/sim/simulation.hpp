@@ -21,6 +21,12 @@
 
 namespace imud::sim {
 
+/// A row of IMU output with the truth it was measured on.
+struct ImuRow {
+  fusion::ImuSample sample;
+  Quat q_world_body_true = Quat::Identity();  // the body's orientation at the row's instant
+};
+
 class Simulation {
  public:
   /// Throws std::invalid_argument when the scenario's body or IMU is invalid.
@@ -47,6 +53,9 @@ class Simulation {
   std::optional<fusion::ImuSample> next_imu_sample();
   /// Steps until a sample is due and returns it; nullopt when a bounded run ends first.
   std::optional<fusion::ImuSample> advance_to_next_imu_sample();
+  /// The same, with the true orientation at the row's instant (a duplicated row carries its
+  /// original's instant and truth).
+  std::optional<ImuRow> advance_to_next_imu_row();
 
   /// Net force and torque about the centre of mass at t in state s (gravity, forces, torques, spring;
   /// with a pivot the net force is zero).
@@ -77,7 +86,7 @@ class Simulation {
   std::optional<std::int64_t> interval_start_ns_;
   int mean_points_added_ = 0;
   TrueImuSignals mean_sum_;
-  std::deque<fusion::ImuSample> pending_;
+  std::deque<ImuRow> pending_;
   WrenchFunction wrench_fn_;
 };
 
