@@ -6,6 +6,8 @@ add_library(imud_fusion
   src/integrators.cpp
   src/axis_remap.cpp
   src/input_guard.cpp
+  src/saturation_detector.cpp
+  src/clip_bridge.cpp
   src/rest_detector.cpp
   src/filter.cpp
   src/complementary_filter.cpp

@@ -32,6 +32,7 @@ void ComplementaryFilter::initialize(const Quat& q_world_body) {
 void ComplementaryFilter::restart_after_gap() {
   state_.time_since_start_s = 0.0;
   state_.since_mag_s = 0.0;  // the time in the gap was not observed: no reading stands for it
+  state_.since_accel_s = 0.0;
   integrator_.reset();
 }
 
@@ -93,6 +94,19 @@ void ComplementaryFilter::update(const FilterStep& step) {
 
   Vec3 error_accel = Vec3::Zero();
   bool accel_used = false;
+  // An accelerometer reading stands for the time since the previous one, as a field reading does
+  // below: a slower accelerometer (held rows) low-passes and corrects per second, not per row.
+  s.since_accel_s += step.dt_s;
+  double accel_scale = 1.0;
+  double accel_interval_s = step.dt_s;
+  if (step.accel_m_s2) {
+    accel_interval_s = s.since_accel_s;
+    s.since_accel_s = 0.0;
+    if (step.dt_s > 0.0 && accel_interval_s != step.dt_s) {
+      const double gain_per_s = gain_factor * params_.accel_gain_per_s;
+      accel_scale = (gain_per_s * accel_interval_s > 1.0 ? 1.0 / gain_per_s : accel_interval_s) / step.dt_s;
+    }
+  }
   if (step.accel_m_s2) {
     const Vec3& a = *step.accel_m_s2;
     const double n2 = a.squaredNorm();
@@ -109,9 +123,9 @@ void ComplementaryFilter::update(const FilterStep& step) {
         s.accel_world_lp_m_s2 = a_world;
         s.has_accel_lp = true;
       } else {
-        if (step.dt_s != cached_dt_s_) {
-          cached_dt_s_ = step.dt_s;
-          cached_alpha_ = -std::expm1(-step.dt_s / *params_.accel_lowpass_tau_s);
+        if (accel_interval_s != cached_dt_s_) {
+          cached_dt_s_ = accel_interval_s;
+          cached_alpha_ = -std::expm1(-accel_interval_s / *params_.accel_lowpass_tau_s);
         }
         s.accel_world_lp_m_s2 += cached_alpha_ * (a_world - s.accel_world_lp_m_s2);
       }
@@ -130,9 +144,10 @@ void ComplementaryFilter::update(const FilterStep& step) {
     } else {
       status_ |= kStatusAccelRejected;
     }
-  } else {
+  } else if (!step.accel_held) {
     status_ |= kStatusAccelRejected;
   }
+  error_accel *= accel_scale;  // exact (× 1) when every sample has a reading
 
   // A magnetometer reading stands for the time since the previous one: applied within this gyro
   // step, its heading correction is scaled by that time over dt (1 when every sample has a

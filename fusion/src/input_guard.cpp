@@ -13,9 +13,6 @@ constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
 constexpr std::int64_t kMinGapNs = static_cast<std::int64_t>(kMinGap_s * 1e9);
 constexpr std::int64_t kFirstStepGapNs = static_cast<std::int64_t>(kFirstStepGap_s * 1e9);
 
-bool saturated(const Eigen::Vector3d& v, const std::optional<double>& range) {
-  return range && v.cwiseAbs().maxCoeff() >= *range;
-}
 bool implausible(const Eigen::Vector3d& v, double limit) { return v.cwiseAbs().maxCoeff() > limit; }
 }  // namespace
 
@@ -41,7 +38,11 @@ void NominalInterval::add_step(std::int64_t step_ns) {
   }
 }
 
-InputGuard::InputGuard(const InputGuardParams& params) : params_(params) {
+InputGuard::InputGuard(const InputGuardParams& params)
+    : params_(params),
+      gyro_clip_(params.gyro_range_rad_s, kGyroRailFloor_rad_s),
+      accel_clip_(params.accel_range_m_s2, kAccelRailFloor_m_s2),
+      mag_clip_(params.mag_range_uT, kMagRailFloor_uT) {
   if (params.gap_threshold_s) {
     if (const auto error = gap_threshold_error(*params.gap_threshold_s))
       throw std::invalid_argument("gap_threshold_s: " + *error);
@@ -56,6 +57,25 @@ std::int64_t InputGuard::gap_threshold_ns() const {
   // Saturating: a stream whose steps are already absurd (a clock in the far future) has no gaps.
   const std::int64_t intervals_ns = *nominal_ns > kInt64Max / kGapIntervals ? kInt64Max : *nominal_ns * kGapIntervals;
   return std::max(kMinGapNs, intervals_ns);
+}
+
+bool InputGuard::repeats(const Eigen::Vector3d& reading, std::int64_t timestamp_ns, LastReading& previous) {
+  constexpr auto kMaxHoldNs = static_cast<std::int64_t>(kMaxHold_s * 1e9);
+  const bool repeat =
+      previous.value && *previous.value == reading && timestamp_ns - previous.timestamp_ns < kMaxHoldNs;
+  if (previous.value) {
+    previous.rows = std::min(previous.rows + 1, kRepeatWindow);
+    previous.repeat_fraction += ((repeat ? 1.0 : 0.0) - previous.repeat_fraction) / previous.rows;
+  }
+  if (!repeat) {
+    previous.value = reading;
+    previous.timestamp_ns = timestamp_ns;
+  }
+  return repeat;
+}
+
+bool InputGuard::held(const Eigen::Vector3d& reading, std::int64_t timestamp_ns, LastReading& previous) {
+  return repeats(reading, timestamp_ns, previous) && previous.repeat_fraction >= kSlowSensorRepeatFraction;
 }
 
 GuardVerdict InputGuard::check(const ImuSample& s, TrackerCounters& counters) {
@@ -92,7 +112,11 @@ GuardVerdict InputGuard::check(const ImuSample& s, TrackerCounters& counters) {
   v.accepted = true;
   last_timestamp_ns_ = s.timestamp_ns;
 
-  v.gyro_saturated = saturated(s.gyro_rad_s, params_.gyro_range_rad_s);
+  v.gyro_held = repeats(s.gyro_rad_s, s.timestamp_ns, previous_gyro_);
+  if (v.gyro_held) ++counters.gyro_held;
+  else gyro_clipped_axes_ = gyro_clip_.update(s.gyro_rad_s);
+  v.gyro_clipped_axes = gyro_clipped_axes_;
+  v.gyro_saturated = gyro_clipped_axes_ != 0;
   if (v.gyro_saturated) {
     ++counters.gyro_saturated;
     v.any_saturated = true;
@@ -102,7 +126,10 @@ GuardVerdict InputGuard::check(const ImuSample& s, TrackerCounters& counters) {
       ++counters.accel_nonfinite;
     } else if (implausible(*s.accel_m_s2, kImplausibleAccelMS2)) {
       ++counters.accel_implausible;
-    } else if (saturated(*s.accel_m_s2, params_.accel_range_m_s2)) {
+    } else if (held(*s.accel_m_s2, s.timestamp_ns, previous_accel_)) {
+      v.accel_held = true;
+      ++counters.accel_held;
+    } else if (accel_clip_.update(*s.accel_m_s2) != 0) {
       ++counters.accel_saturated;
       v.any_saturated = true;
     } else {
@@ -114,7 +141,10 @@ GuardVerdict InputGuard::check(const ImuSample& s, TrackerCounters& counters) {
       ++counters.mag_nonfinite;
     } else if (implausible(*s.mag_uT, kImplausibleMagUT)) {
       ++counters.mag_implausible;
-    } else if (saturated(*s.mag_uT, params_.mag_range_uT)) {
+    } else if (held(*s.mag_uT, s.timestamp_ns, previous_mag_)) {
+      v.mag_held = true;
+      ++counters.mag_held;
+    } else if (mag_clip_.update(*s.mag_uT) != 0) {
       ++counters.mag_saturated;
       v.any_saturated = true;
     } else {

@@ -48,17 +48,42 @@ void LayeredFilter::initialize(const Quat& q_world_body) {
   mag_detector_.reset();
   integrator_.reset();
   has_previous_omega_ = false;
+  q_inertial_at_gyro_ = q_inertial_body_;
+  gyro_elapsed_s_ = 0.0;
+  accel_elapsed_s_ = 0.0;
+  mag_elapsed_s_ = 0.0;
+  clipped_ = false;
+  catching_up_ = false;
+  clip_bridge_.reset();
 }
 
 void LayeredFilter::restart_after_gap() {
   integrator_.reset();
   has_previous_omega_ = false;
+  q_inertial_at_gyro_ = q_inertial_body_;
+  gyro_elapsed_s_ = 0.0;
 }
 
-void LayeredFilter::propagate(const Vec3& omega, double dt_s) {
+void LayeredFilter::start_catch_up() {
+  catch_up_left_s_ = params_.accel_tau_s;
+  catching_up_ = true;
+}
+
+void LayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held) {
+  gyro_elapsed_s_ += row_dt_s;
+  if (held) {
+    // Between readings: the last rate, from the last reading (the state stays there).
+    if (gyro_elapsed_s_ > 0.0)
+      q_inertial_body_ = q_inertial_at_gyro_ * exp_rotation_vector_fast(omega * gyro_elapsed_s_);
+    return;
+  }
+  const double dt_s = gyro_elapsed_s_;
+  gyro_elapsed_s_ = 0.0;
+  q_inertial_body_ = q_inertial_at_gyro_;
   if (!params_.rates_are_interval_means) {
     if (dt_s > 0.0) q_inertial_body_ = integrator_.step(q_inertial_body_, omega, dt_s);
     else integrator_.set_previous_rate(omega);
+    q_inertial_at_gyro_ = q_inertial_body_;
     return;
   }
   if (dt_s > 0.0) {
@@ -68,6 +93,7 @@ void LayeredFilter::propagate(const Vec3& omega, double dt_s) {
     // Both factors are unit; the product is renormalized once per bias window (update()).
     q_inertial_body_ = q_inertial_body_ * exp_rotation_vector_fast(rotvec_rad);
   }
+  q_inertial_at_gyro_ = q_inertial_body_;
   previous_omega_rad_s_ = omega;
   has_previous_omega_ = true;
 }
@@ -83,15 +109,23 @@ LayeredState LayeredFilter::state() const {
 }
 
 void LayeredFilter::update_coefficients(double dt_s) {
-  if (dt_s == cached_dt_s_ || !(dt_s > 0.0)) return;
+  if (!(dt_s > 0.0)) return;
+  if (catching_up_) {
+    if (dt_s != cached_catch_up_dt_s_) {
+      cached_catch_up_dt_s_ = dt_s;
+      catch_up_coeffs_ = butterworth_coefficients(kCatchUpTauFraction * params_.accel_tau_s, dt_s);
+    }
+    return;
+  }
+  if (dt_s == cached_dt_s_) return;
   cached_dt_s_ = dt_s;
   accel_coeffs_ = butterworth_coefficients(params_.accel_tau_s, dt_s);
-  rest_gyro_alpha_ = -std::expm1(-dt_s / params_.rest_gyro_tau_s);
 }
 
 std::optional<Eigen::Vector2d> LayeredFilter::correct_tilt(const Vec3& accel, double dt_s) {
   const Vec3 accel_inertial = q_inertial_body_ * accel;
-  const Vec3& lp = accel_lp_.update(accel_inertial, dt_s, params_.accel_tau_s, accel_coeffs_);
+  const Vec3& lp =
+      accel_lp_.update(accel_inertial, dt_s, params_.accel_tau_s, catching_up_ ? catch_up_coeffs_ : accel_coeffs_);
   // ‖q_tilt lp‖ = ‖lp‖: the norm is taken before the rotation, beside it rather than after it on
   // the chain from one q_tilt to the next.
   const double n2 = lp.squaredNorm();
@@ -158,10 +192,12 @@ std::optional<double> LayeredFilter::correct_heading(const Vec3& mag, const Quat
   } else {
     error_rad = std::atan2(east, north);
   }
-  double k = mag_gain_ * factor;
+  // Catching up after a clip: the time constant is kCatchUpTauFraction of the steady one.
+  double k = (catching_up_ ? -std::expm1(-dt_s / (kCatchUpTauFraction * params_.mag_tau_s)) : mag_gain_) * factor;
   const bool steady = mag_init_gain_ == 0.0 && factor == 1.0;
   if (mag_init_gain_ > 0.0) {
-    // The first N readings are averaged (gain 1/N) until that is weaker than the steady gain.
+    // The first N readings are averaged (gain 1/N) until that is weaker than the steady gain. After
+    // a clip (catching up) only undisturbed readings are: the heading was known before it.
     if (k < mag_init_gain_) k = mag_init_gain_;
     mag_init_gain_ = mag_init_gain_ / (mag_init_gain_ + 1.0);
     if (mag_init_gain_ * params_.mag_tau_s < dt_s) mag_init_gain_ = 0.0;
@@ -225,30 +261,65 @@ void LayeredFilter::update_bias(const Mat3& r6) {
 void LayeredFilter::update(const FilterStep& step) {
   status_ = 0;
   const double dt = step.dt_s;
-  update_coefficients(dt);
   const Vec3 omega_rad_s = step.omega_body_rad_s - bias_.bias_rad_s();
-  propagate(omega_rad_s, dt);
+  const double gyro_span_s = gyro_elapsed_s_ + dt;  // the time the gyro reading covers
+  propagate(omega_rad_s, dt, step.gyro_held);
+  // A clip: the rotation the rail hid is bridged when the clip closes (clip_bridge.hpp), and the
+  // layers then catch up on what the bridge did not get right (start_catch_up). The readings during
+  // the clip keep correcting: holding them back until the bridge is laid was far worse on the
+  // simulator's truth.
+  if (!step.gyro_held) {
+    const bool was_clipped = clip_bridge_.active();
+    const Vec3 missed_rad = clip_bridge_.update(omega_rad_s, gyro_span_s, step.gyro_clipped_axes);
+    if (!missed_rad.isZero()) {
+      q_inertial_body_ = q_inertial_body_ * exp_rotation_vector(missed_rad);
+      q_inertial_at_gyro_ = q_inertial_body_;
+    }
+    clipped_ = clip_bridge_.active();
+    if (was_clipped && !clipped_) start_catch_up();
+  }
+  // Every reading stands for the time since the previous reading of its sensor: a slower sensor
+  // (held rows) or a skipped one corrects with the coefficients of that time, so the time constants
+  // hold in seconds.
+  const Vec3* accel_in = step.accel_m_s2;
+  const Vec3* mag_in = step.mag_uT;
+  accel_elapsed_s_ += dt;
+  mag_elapsed_s_ += dt;
+  const double accel_span_s = accel_elapsed_s_;
+  const double mag_span_s = mag_elapsed_s_;
+  if (accel_in) {
+    accel_elapsed_s_ = 0.0;
+    update_coefficients(accel_span_s);
+  }
+  if (mag_in) mag_elapsed_s_ = 0.0;
   // Interval-mean readings of the accelerometer and magnetometer belong to the middle of the gyro
   // interval that just ended (LayeredParams::midpoint_readings): they are turned back by half the
   // step, exp(−ω Δt/2), to second order, v + θ × v + ½ θ × (θ × v) with θ = −ω Δt/2 (|θ| < 0.05
   // rad below 25 rad/s at 250 Hz, where the first term left out is below 3e-5 of |v|).
-  const bool to_midpoint = params_.midpoint_readings && params_.rates_are_interval_means && dt > 0.0;
-  const Vec3 theta_rad = (-0.5 * dt) * omega_rad_s;
-  const auto at_midpoint = [&theta_rad](const Vec3& v) -> Vec3 {
+  // A reading's interval is its sensor's: the time since that sensor's previous reading.
+  const bool to_midpoint = params_.midpoint_readings && params_.rates_are_interval_means;
+  const auto at_midpoint = [&omega_rad_s](const Vec3& v, double span_s) -> Vec3 {
+    const Vec3 theta_rad = (-0.5 * span_s) * omega_rad_s;
     const Vec3 t = theta_rad.cross(v);
     return v + t + 0.5 * theta_rad.cross(t);
   };
   if (!has_gyro_lp_) {
     gyro_lp_rad_s_ = step.omega_body_rad_s;
     has_gyro_lp_ = true;
-  } else if (dt > 0.0) {
+  } else if (!step.gyro_held && gyro_span_s > 0.0) {
+    if (gyro_span_s != cached_gyro_dt_s_) {
+      cached_gyro_dt_s_ = gyro_span_s;
+      rest_gyro_alpha_ = -std::expm1(-gyro_span_s / params_.rest_gyro_tau_s);
+    }
     gyro_lp_rad_s_ += rest_gyro_alpha_ * (step.omega_body_rad_s - gyro_lp_rad_s_);
   }
 
   std::optional<Eigen::Vector2d> tilt_rad;
-  if (step.accel_m_s2)
-    tilt_rad = correct_tilt(to_midpoint ? at_midpoint(*step.accel_m_s2) : *step.accel_m_s2, dt);
-  else status_ |= kStatusAccelRejected;
+  if (accel_in) {
+    tilt_rad = correct_tilt(to_midpoint ? at_midpoint(*accel_in, accel_span_s) : *accel_in, accel_span_s);
+  } else if (!step.accel_held) {
+    status_ |= kStatusAccelRejected;
+  }
   const Quat q6 = q_tilt_ * q_inertial_body_;
   // The heading layer runs once per heading_period_s (its time constant is seconds; the field
   // readings in between are not needed), with the gain of the time since its last run. That time
@@ -258,7 +329,7 @@ void LayeredFilter::update(const FilterStep& step) {
   heading_elapsed_s_ += dt;
   std::optional<double> heading_rad;
   bool heading_steady = false;
-  if (!step.mag_uT) {
+  if (!mag_in) {
     // Between readings the layer is as steady as its last correction, until the field is silent.
     heading_steady = last_heading_steady_ && heading_elapsed_s_ < kMagSilence_s;
   } else {
@@ -270,7 +341,7 @@ void LayeredFilter::update(const FilterStep& step) {
         cached_heading_dt_s_ = dt_heading;
         mag_gain_ = -std::expm1(-dt_heading / params_.mag_tau_s);
       }
-      heading_rad = correct_heading(to_midpoint ? at_midpoint(*step.mag_uT) : *step.mag_uT, q6, dt_heading);
+      heading_rad = correct_heading(to_midpoint ? at_midpoint(*mag_in, mag_span_s) : *mag_in, q6, dt_heading);
       last_heading_steady_ = heading_rad.has_value();
     } else if (mag_detector_.disturbed()) {
       status_ |= kStatusMagDisturbed;
@@ -282,8 +353,10 @@ void LayeredFilter::update(const FilterStep& step) {
     BiasWindow& w = window_;
     w.duration_s += dt;
     w.rest = w.rest && step.at_rest;
-    w.motion = w.motion && !step.at_rest && tilt_rad.has_value();
-    w.heading = w.heading && heading_steady;
+    // A clip and the catch-up after it correct what the gyro missed, not a bias.
+    const bool gyro_trusted = !clipped_;
+    w.motion = w.motion && !step.at_rest && (tilt_rad.has_value() || step.accel_held) && gyro_trusted;
+    w.heading = w.heading && heading_steady && gyro_trusted;
     if (tilt_rad) w.tilt_rad += *tilt_rad;
     if (heading_rad) {
       w.heading_rad += *heading_rad;
@@ -298,6 +371,7 @@ void LayeredFilter::update(const FilterStep& step) {
       update_bias(q6.toRotationMatrix());
       // Unit products drift from unit length only by rounding; once per window is plenty.
       q_inertial_body_.normalize();
+      q_inertial_at_gyro_.normalize();
       q_tilt_.normalize();
       q_heading_.normalize();
     }
@@ -309,7 +383,12 @@ void LayeredFilter::update(const FilterStep& step) {
   }
   // Start-up lasts while the accelerometer low-pass is still averaging (a device without an
   // accelerometer has no tilt start-up to wait for).
-  if (step.accel_m_s2 && !accel_lp_.settled(params_.accel_tau_s)) status_ |= kStatusInitializing;
+  const bool settled = accel_lp_.settled(params_.accel_tau_s);
+  if (catching_up_) {
+    catch_up_left_s_ -= dt;
+    if (catch_up_left_s_ <= 0.0) catching_up_ = false;
+  }
+  if (step.accel_m_s2 && !settled && !catching_up_) status_ |= kStatusInitializing;
 }
 
 }  // namespace imud::fusion

@@ -113,6 +113,7 @@ std::optional<Estimate> Tracker::update(const ImuSample& raw) {
   }
   if (mag) last_mag_uT_ = *mag;
   if (v.any_saturated) status |= kStatusSaturated;
+  if (v.gyro_held || v.accel_held || v.mag_held) status |= kStatusHeld;
 
   // Rest detection and bias run on the gyro as measured; a saturated gyro is never rest.
   const bool at_rest = rest_.update(s.gyro_rad_s, accel, v.dt_s) && !v.gyro_saturated;
@@ -145,15 +146,19 @@ std::optional<Estimate> Tracker::update(const ImuSample& raw) {
   step.accel_m_s2 = accel;
   step.mag_uT = mag;
   step.at_rest = at_rest;
+  step.gyro_held = v.gyro_held;
+  step.accel_held = v.accel_held;
+  step.gyro_clipped_axes = v.gyro_clipped_axes;
   filter_->update(step);
 
   const std::uint32_t filter_status = filter_->status();
   if (accel && (filter_status & kStatusAccelRejected)) ++counters_.accel_rejected;
-  if (!accel && s.accel_m_s2) status |= kStatusAccelRejected;  // present but unusable
+  // Present but unusable; a held reading is no new reading, not a rejected one.
+  if (!accel && s.accel_m_s2 && !v.accel_held) status |= kStatusAccelRejected;
   if (mag && (filter_status & kStatusMagDisturbed)) ++counters_.mag_disturbed;
-  if (!mag && s.mag_uT) status |= kStatusMagDisturbed;
+  if (!mag && s.mag_uT && !v.mag_held) status |= kStatusMagDisturbed;
   status |= filter_status;
-  if (!accel && !s.accel_m_s2) status &= ~static_cast<std::uint32_t>(kStatusAccelRejected);
+  if (!accel && (!s.accel_m_s2 || v.accel_held)) status &= ~static_cast<std::uint32_t>(kStatusAccelRejected);
   if (s.timestamp_ns - first_timestamp_ns_ < startup_ns_) status |= kStatusInitializing;
 
   Estimate e;

@@ -11,6 +11,7 @@ imud_add_test_suite(imud_fusion_tests
   filters_test.cpp
   layered_filter_test.cpp
   magnetometer_rate_test.cpp
+  saturation_held_test.cpp
 )
 target_link_libraries(imud_fusion_tests PRIVATE imud::fusion)
 
@@ -19,5 +20,6 @@ imud_add_test_suite(imud_fusion_sim_tests
   filters_sim_test.cpp
   layered_sim_test.cpp
   low_rate_stream_test.cpp
+  imperfect_sim_test.cpp
 )
 target_link_libraries(imud_fusion_sim_tests PRIVATE imud::fusion imud::sim)

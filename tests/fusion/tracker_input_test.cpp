@@ -156,7 +156,11 @@ TEST(TrackerInput, SaturationIsFlaggedAndSaturatedAccelIsNotUsed) {
   c.initial_q_world_body = Quat::Identity();
   Tracker t(c);
   t.update(still(0));
-  const auto g = t.update(still(kStep, Vec3(10.0, 0, 0)));
+  // A new accelerometer reading (one bit for bit like the last would be held, no new reading); 1e-12
+  // m/s² changes the tilt below 1e-13 rad.
+  ImuSample saturated_gyro = still(kStep, Vec3(10.0, 0, 0));
+  saturated_gyro.accel_m_s2->x() += 1e-12;
+  const auto g = t.update(saturated_gyro);
   ASSERT_TRUE(g.has_value());
   EXPECT_TRUE(g->status & kStatusSaturated);
   // The saturated gyro is integrated as measured: 10 rad/s over the 10 ms interval is 0.1 rad. The

@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <optional>
@@ -199,11 +200,15 @@ TEST(BroadRegression, LayeredFilterOnAllNineTrials) {
     EXPECT_LT(s6.inclination_deg, bound(x.inclination_6d)) << x.trial;
     // Issue 8: no trial worse than VQF's by more than 10 %.
     EXPECT_LT(s.total_deg, 1.1 * x.vqf_total) << x.trial;
+    std::printf("%-44s 9D total %.3f heading %.3f inclination %.3f, 6D inclination %.3f deg\n", x.trial,
+                s.total_deg, s.heading_deg, s.inclination_deg, s6.inclination_deg);
     sum_total += s.total_deg;
     sum_inclination += s.inclination_deg;
     sum_inclination_6d += s6.inclination_deg;
     ++trials;
   }
+  std::printf("mean: 9D total %.3f inclination %.3f, 6D inclination %.3f deg\n", sum_total / trials,
+              sum_inclination / trials, sum_inclination_6d / trials);
   // Means at the time of writing: 2.022 total, 0.600 inclination (VQF: 2.33, 0.65).
   EXPECT_LT(sum_total / trials, 2.05);
   EXPECT_LT(sum_inclination / trials, 0.62);

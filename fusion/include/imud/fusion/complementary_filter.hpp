@@ -76,6 +76,7 @@ struct ComplementaryState {
   double mag_startup_weight = 0.0;       // samples averaged into the reference so far
   double mag_rejected_s = 0.0;           // how long the field has been rejected in a row
   double since_mag_s = 0.0;              // time since the last magnetometer reading (or start, gap)
+  double since_accel_s = 0.0;            // time since the last accelerometer reading (or start, gap)
 };
 
 class ComplementaryFilter final : public OrientationFilter {
@@ -104,7 +105,7 @@ class ComplementaryFilter final : public OrientationFilter {
   double accel_norm_low2_ = 0.0;
   double accel_norm_high2_ = 0.0;
   double integral_gain_per_s2_ = 0.0;
-  double cached_dt_s_ = -1.0;  // the low-pass coefficient is recomputed only when dt changes
+  double cached_dt_s_ = -1.0;  // the low-pass coefficient is recomputed only when the interval changes
   double cached_alpha_ = 1.0;
   // sin of the dip tolerance bounds, for the reference dip they were computed from (NaN: none).
   double dip_bounds_for_reference_rad_ = std::numeric_limits<double>::quiet_NaN();

@@ -17,6 +17,7 @@ enum StatusFlag : std::uint32_t {
   kStatusGap = 1u << 4,                  // a gap in time preceded this sample
   kStatusSaturated = 1u << 5,            // a measurement at the sensor's range limit
   kStatusClockRestart = 1u << 6,         // the device clock jumped (restarted); time re-anchored
+  kStatusHeld = 1u << 7,                 // a sensor repeated its previous reading (no new reading)
 };
 
 struct Estimate {

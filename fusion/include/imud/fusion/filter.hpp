@@ -18,6 +18,14 @@ struct FilterStep {
   const Vec3* accel_m_s2 = nullptr;   // nullptr when absent or unusable for this sample
   const Vec3* mag_uT = nullptr;       // nullptr when absent or unusable for this sample
   bool at_rest = false;
+  /// The gyro repeats its previous reading (no new reading): a filter that can integrates the next
+  /// new one over the time since the last; omega_body_rad_s is that last reading.
+  bool gyro_held = false;
+  /// The accelerometer repeats its previous reading (accel_m_s2 is then nullptr): a slower sensor,
+  /// not a missing one.
+  bool accel_held = false;
+  /// Bit i: gyro axis i is at its rail; its rate is a lower bound.
+  unsigned gyro_clipped_axes = 0;
 };
 
 class OrientationFilter {

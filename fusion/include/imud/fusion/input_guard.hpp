@@ -19,11 +19,24 @@
 //                           row) and longer than kMinGap_s, so a 4 Hz telemetry stream integrates its
 //                           0.25 s steps while a 1 kHz USB IMU still rides out a 50 ms stall. A
 //                           configured gap_threshold_s replaces the learnt threshold.
-//   |reading| ≥ range       saturated, when a range is configured: a saturated gyro is integrated as
-//                           measured (the best rate there is) and flagged; a saturated accelerometer
-//                           or magnetometer is not used for correction. kStatusSaturated either way.
+//   reading at its rail     clipped (saturation_detector.hpp: the configured range, or the rail
+//                           learnt from readings pinned at the largest value an axis has shown): a
+//                           clipped gyro is integrated as measured (a lower bound of the rate, the
+//                           best there is), its axes are passed on so the filter can catch up after
+//                           it; a clipped accelerometer or magnetometer is not used for correction.
+//                           kStatusSaturated either way.
+//   reading == previous     held: a reading equal, bit for bit on all three axes, to the previous
+//                           reading of that sensor is no new reading (a slower sensor written out at
+//                           the row rate). Held accelerometer and magnetometer readings (of a sensor
+//                           that repeats on at least half its rows, kSlowSensorRepeatFraction) are
+//                           treated as absent; a held gyro is passed on as held, so the filter integrates
+//                           the next new reading over the real time since the last one. Counted.
+//                           A repeat that lasts kMaxHold_s is taken as a new reading of the same
+//                           value: a sensor that still repeats then reads a constant (an ideal or
+//                           a stuck sensor, a device at rest), and its readings must still count.
 
 #include "imud/fusion/imu_sample.hpp"
+#include "imud/fusion/saturation_detector.hpp"
 #include "imud/fusion/tracker_counters.hpp"
 
 #include <cstdint>
@@ -40,6 +53,19 @@ inline constexpr double kImplausibleGyroRadS = 1e3;    // 57,000 °/s; the faste
 inline constexpr double kImplausibleAccelMS2 = 1e4;    // 1,000 g; high-g parts end at 400 g
 inline constexpr double kImplausibleMagUT = 1e5;       // 0.1 T; magnetometers saturate at a few mT
 
+/// A reading repeated bit for bit is held (no new reading) for at most this long [s]: longer than the
+/// hold of any sensor slower than its stream that is still worth fusing (a 10 Hz magnetometer in
+/// 100 Hz rows holds for 0.1 s; the held-out logger's 25 Hz accelerometer for 40 ms).
+inline constexpr double kMaxHold_s = 0.25;
+/// An accelerometer or magnetometer is slower than its rows, and its repeats are held, when it
+/// repeats on at least this fraction of the last kRepeatWindow rows (half: a sensor at half the row
+/// rate or slower). A sensor as fast as its rows repeats only now and then, and those readings are
+/// real: on BROAD's phone-vibration trial the accelerometer repeats on 1 % of the rows, pinned at its
+/// range, and dropping them from the tilt low-pass biased it (inclination 0.40° → 0.68°); BROAD's
+/// magnetometer repeats on 29 %. The gyro's repeats are always held (its integration is exact
+/// either way: the next new reading covers the time).
+inline constexpr double kSlowSensorRepeatFraction = 0.5;
+inline constexpr int kRepeatWindow = 64;
 /// A step is a gap when it is longer than this many nominal intervals…
 inline constexpr int kGapIntervals = 5;
 /// …and longer than this [s]: a stretch this short is integrated with the rate at its end, as the
@@ -79,8 +105,9 @@ struct InputGuardParams {
   /// from the stream, kGapIntervals nominal intervals and at least kMinGap_s. Set it to override,
   /// above the longest normal interval of the device.
   std::optional<double> gap_threshold_s;
-  /// Sensor full-scale ranges; a component at or beyond it counts as saturated. Off by default
-  /// (the file formats do not carry the range); drivers that know it set it.
+  /// Sensor full-scale ranges; a component at it (within kStatedRangeSlack) or beyond counts as
+  /// saturated. Off by default (the file formats do not carry the range; the rail is then learnt
+  /// from the data); drivers that know it set it.
   std::optional<double> gyro_range_rad_s;
   std::optional<double> accel_range_m_s2;
   std::optional<double> mag_range_uT;
@@ -93,7 +120,11 @@ struct GuardVerdict {
   bool gap = false;          // the interval before it is not integrated
   double dt_s = 0.0;         // interval to integrate (0 when first or gap)
   bool gyro_saturated = false;
+  unsigned gyro_clipped_axes = 0;  // bit i: gyro axis i at its rail
   bool any_saturated = false;  // gyro, accelerometer or magnetometer at its range
+  bool gyro_held = false;      // the gyro repeats its previous reading bit for bit
+  bool accel_held = false;     // the same for the accelerometer (then not usable)
+  bool mag_held = false;
   bool accel_usable = false;  // present, finite, not saturated
   bool mag_usable = false;
 };
@@ -110,7 +141,24 @@ class InputGuard {
   const NominalInterval& nominal_interval() const { return nominal_; }
 
  private:
+  /// Held (a repeat of `previous`) or new; a new reading becomes `previous`.
+  struct LastReading {
+    std::optional<Eigen::Vector3d> value;
+    std::int64_t timestamp_ns = 0;  // of the reading taken as new
+    double repeat_fraction = 0.0;   // of the last `rows` readings that repeated their previous one
+    int rows = 0;
+  };
+  /// The reading repeats the previous one bit for bit (within kMaxHold_s); a new one becomes
+  /// `previous`.
+  static bool repeats(const Eigen::Vector3d& reading, std::int64_t timestamp_ns, LastReading& previous);
+  /// An accelerometer or magnetometer repeat is held when the sensor repeats on at least
+  /// kSlowSensorRepeatFraction of its rows (it is slower than them).
+  static bool held(const Eigen::Vector3d& reading, std::int64_t timestamp_ns, LastReading& previous);
+
   InputGuardParams params_;
+  SaturationDetector gyro_clip_, accel_clip_, mag_clip_;
+  LastReading previous_gyro_, previous_accel_, previous_mag_;
+  unsigned gyro_clipped_axes_ = 0;  // of the last new gyro reading, for the rows that hold it
   std::optional<std::int64_t> fixed_gap_threshold_ns_;
   NominalInterval nominal_;
   std::optional<std::int64_t> last_timestamp_ns_;

@@ -29,6 +29,7 @@
 
 #include "imud/fusion/bias_kalman.hpp"
 #include "imud/fusion/butterworth_lowpass.hpp"
+#include "imud/fusion/clip_bridge.hpp"
 #include "imud/fusion/filter.hpp"
 #include "imud/fusion/integrators.hpp"
 #include "imud/fusion/mag_disturbance.hpp"
@@ -40,6 +41,13 @@ namespace imud::fusion {
 /// The longest sensor latency the layered filter compensates (output_lead_s) [s]: a prediction
 /// with the current rate is good for milliseconds, not for a tenth of a second.
 inline constexpr double kMaxLatency_s = 0.05;
+/// After a gyro clip the tilt and heading time constants are this fraction of theirs, for
+/// accel_tau_s seconds. The residual after the clip bridge (clip_bridge.hpp) is an error of the
+/// order of a degree that only gravity and the field can see; from the simulator's truth (tests/
+/// fusion/imperfect_sim_test.cpp, a gyro clipped at 5 rad/s on 15 % of the rows, inclination RMSE
+/// without a catch-up 3.22°): 1/2 2.85°, 1/3 2.58°, 1/5 2.60°, 1/10 7.1° (kinetic acceleration
+/// passes); 9D total 1/3 4.0° against 4.7° for the heading at its own time constant.
+inline constexpr double kCatchUpTauFraction = 1.0 / 3.0;
 /// A magnetometer silent this long [s] counts as gone for the bias from the heading layer (its
 /// last reading no longer stands for the time since); any slower field still corrects heading.
 inline constexpr double kMagSilence_s = 1.0;
@@ -141,7 +149,13 @@ class LayeredFilter final : public OrientationFilter {
   };
 
   void update_coefficients(double dt_s);
-  void propagate(const Vec3& omega_body_rad_s, double dt_s);
+  /// The inertial layer over one row of dt_s; a held gyro row predicts with the last reading's rate
+  /// from the last reading, and the next new reading is integrated over the whole time since it.
+  void propagate(const Vec3& omega_body_rad_s, double dt_s, bool held);
+  /// After a gyro clip: what the bridge missed is an orientation error the gyro cannot see, so for
+  /// accel_tau_s seconds the tilt low-pass and the heading correction run with kCatchUpTauFraction
+  /// of their time constants.
+  void start_catch_up();
   /// Tilt layer from one accelerometer reading; returns the world rotation (x, y) it applied, or
   /// nullopt when the reading gave none.
   std::optional<Eigen::Vector2d> correct_tilt(const Vec3& accel_m_s2, double dt_s);
@@ -153,9 +167,20 @@ class LayeredFilter final : public OrientationFilter {
 
   LayeredParams params_;
   // Derived once per distinct dt (per sample) and per distinct window length (bias).
-  double cached_dt_s_ = -1.0;
+  double cached_dt_s_ = -1.0;          // accel_coeffs_ are for this time between readings
   ButterworthCoefficients accel_coeffs_;
+  double cached_gyro_dt_s_ = -1.0;     // rest_gyro_alpha_ is for this time between gyro readings
   double rest_gyro_alpha_ = 1.0;
+  double accel_elapsed_s_ = 0.0;       // since the last accelerometer reading
+  double mag_elapsed_s_ = 0.0;         // since the last magnetometer reading
+  double gyro_elapsed_s_ = 0.0;        // since the last new gyro reading
+  Quat q_inertial_at_gyro_ = Quat::Identity();  // q_inertial_body at the last new gyro reading
+  ClipBridge clip_bridge_;
+  bool clipped_ = false;               // the gyro is at its rail (or its clip is still to close)
+  bool catching_up_ = false;           // after a clip, for catch_up_left_s_
+  double catch_up_left_s_ = 0.0;
+  double cached_catch_up_dt_s_ = -1.0;  // catch_up_coeffs_ are for this time between readings
+  ButterworthCoefficients catch_up_coeffs_;
   double mag_gain_ = 0.0;            // for cached_heading_dt_s_
   double cached_heading_dt_s_ = -1.0;
   double heading_elapsed_s_ = 0.0;   // since the last heading correction

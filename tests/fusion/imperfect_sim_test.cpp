@@ -1,0 +1,254 @@
+// The filters on simulated trials with the imperfections of real low-cost IMUs and loggers (issue
+// 18), each alone against the same trial clean, scored against the simulator's truth at every row:
+// a gyro clipped at its full scale, slower sensors held between their readings (gyro every 2nd row,
+// accelerometer every 4th), jittered row times and duplicated rows. Each imperfection is an [imu]
+// key of the scenario (sim/include/imud/sim/imu_model.hpp). The sensor averages over its interval
+// (interval_mean_points), as the filter's defaults assume, and a world-fixed kinetic acceleration
+// (a swing, the kind a pendulum or a wand carried by hand has) is added to the specific force, so
+// the tilt layer has something to reject.
+#include "imud/fusion/clip_bridge.hpp"
+#include "imud/fusion/metrics.hpp"
+#include "imud/fusion/tracker.hpp"
+#include "imud/sim/builtin_scenarios.hpp"
+#include "imud/sim/scenario.hpp"
+#include "imud/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <cstdio>
+#include <optional>
+#include <vector>
+#include <numbers>
+#include <string>
+
+namespace imud::fusion {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+// The built-in wobble (a body on a spring-damper pivot driven by three incommensurate torques) with
+// its torques tripled: swings of about ±60°, rates up to about 6 rad/s. 100 Hz rows of an averaging
+// sensor.
+constexpr const char* kImu = R"(
+[imu]
+rate = 100.0
+seed = 3
+interval_mean_points = 10
+)";
+constexpr double kTorqueScale = 3.0;
+constexpr std::int64_t kDuration_ns = 130'000'000'000;
+
+struct Trial {
+  const char* name;
+  const char* imu_keys;  // appended to [imu] and its sensor tables
+};
+
+// Clipping at 3 rad/s; holds as on the held-out logger (gyro ~50 Hz, accelerometer ~25 Hz in
+// 100 Hz rows); jitter of 1.5 ms σ at a 10 ms row interval; 5 % of rows written twice.
+constexpr Trial kTrials[] = {
+    {"clean", ""},
+    {"gyro clipped at 5 rad/s", "[imu.gyro]\nrange = 5.0\n"},
+    {"held (gyro 1/2, accel 1/4, mag 1/4)", "[imu.gyro]\nhold = 2\n[imu.accel]\nhold = 4\n[imu.mag]\nhold = 4\n"},
+    {"timing jitter 1.5 ms", "timestamp_jitter = 0.0015\n"},
+    {"duplicated rows 5 %", "duplicate_rows = 0.05\n"},
+};
+
+struct Score {
+  double total_deg = 0.0;        // 9D RMSE of the total angle
+  double inclination_deg = 0.0;  // 6D RMSE of the inclination
+  TrackerCounters counters;
+  std::uint64_t saturated_rows = 0;
+  std::uint64_t held_rows = 0;
+};
+
+sim::Scenario scenario(const Trial& trial) {
+  const std::string text = std::string(*sim::builtin_scenario_toml("wobble")) + kImu + trial.imu_keys;
+  sim::Scenario sc = sim::parse_scenario(text, std::string("imperfect:") + trial.name);
+  for (sim::TorqueSpec& t : sc.torques) t.torque_N_m *= kTorqueScale;
+  sc.duration_ns = kDuration_ns;
+  return sc;
+}
+
+/// RMSE from 10 s on, of the total angle (with the magnetometer) or of the inclination (without).
+double run(const Trial& trial, const std::string& filter, bool with_mag, Score* score) {
+  sim::Simulation simulation(scenario(trial));
+  TrackerConfig config;
+  config.filter = filter;
+  Tracker tracker(config);
+  double sum = 0.0;
+  std::size_t n = 0;
+  std::optional<Vec3> last_raw_accel;
+  Vec3 last_accel = Vec3::Zero();
+  while (auto row = simulation.advance_to_next_imu_row()) {
+    ImuSample& s = row->sample;
+    const double t_s = static_cast<double>(s.timestamp_ns) * 1e-9;
+    // A swing: ±1.5 m/s² horizontal at 0.9 Hz in the world frame, seen in the body, added to each
+    // new accelerometer reading (a held reading repeats the swing it was taken with).
+    if (s.accel_m_s2) {
+      if (!last_raw_accel || *s.accel_m_s2 != *last_raw_accel) {
+        last_raw_accel = *s.accel_m_s2;
+        const Vec3 kinetic_world(1.5 * std::sin(2 * std::numbers::pi * 0.9 * t_s),
+                                 1.0 * std::cos(2 * std::numbers::pi * 0.9 * t_s), 0.0);
+        last_accel = *s.accel_m_s2 + row->q_world_body_true.conjugate() * kinetic_world;
+      }
+      s.accel_m_s2 = last_accel;
+    }
+    if (!with_mag) s.mag_uT.reset();
+    const auto e = tracker.update(s);
+    if (!e) continue;
+    if (score) {
+      if (e->status & kStatusSaturated) ++score->saturated_rows;
+      if (e->status & kStatusHeld) ++score->held_rows;
+    }
+    if (t_s < 10.0) continue;
+    const OrientationError err = orientation_error(e->q_world_body, row->q_world_body_true);
+    const double a = with_mag ? err.total_rad : err.inclination_rad;
+    sum += a * a;
+    ++n;
+  }
+  if (score) score->counters = tracker.counters();
+  return n ? std::sqrt(sum / static_cast<double>(n)) * kDeg : 0.0;
+}
+
+TEST(ImperfectSimulation, SimulatorProducesEachImperfection) {
+  // Each key does what it says, read off the rows themselves.
+  auto rows_of = [](const Trial& t) {
+    sim::Simulation simulation(scenario(t));
+    std::vector<ImuSample> rows;
+    while (auto row = simulation.advance_to_next_imu_row()) {
+      rows.push_back(row->sample);
+      if (rows.size() == 3000) break;
+    }
+    return rows;
+  };
+  const auto clipped = rows_of(kTrials[1]);
+  double max_rate = 0.0;
+  std::size_t pinned = 0;
+  for (const auto& r : clipped) {
+    max_rate = std::max(max_rate, r.gyro_rad_s.cwiseAbs().maxCoeff());
+    if (r.gyro_rad_s.cwiseAbs().maxCoeff() == 5.0) ++pinned;
+  }
+  EXPECT_EQ(max_rate, 5.0);
+  EXPECT_GT(pinned, 30u);
+  const auto held = rows_of(kTrials[2]);
+  std::size_t gyro_repeats = 0, accel_repeats = 0;
+  for (std::size_t i = 1; i < held.size(); ++i) {
+    if (held[i].gyro_rad_s == held[i - 1].gyro_rad_s) ++gyro_repeats;
+    if (*held[i].accel_m_s2 == *held[i - 1].accel_m_s2) ++accel_repeats;
+  }
+  EXPECT_EQ(gyro_repeats, held.size() / 2);  // new readings on rows 0, 2, 4, …
+  EXPECT_EQ(accel_repeats, held.size() - 1 - (held.size() - 1) / 4);
+  const auto duplicated = rows_of(kTrials[4]);
+  std::size_t same_time = 0;
+  for (std::size_t i = 1; i < duplicated.size(); ++i)
+    if (duplicated[i].timestamp_ns == duplicated[i - 1].timestamp_ns) {
+      ++same_time;
+      EXPECT_EQ(duplicated[i].gyro_rad_s, duplicated[i - 1].gyro_rad_s);
+    }
+  EXPECT_NEAR(static_cast<double>(same_time) / static_cast<double>(duplicated.size()), 0.05, 0.015);
+  const auto jittered = rows_of(kTrials[3]);
+  double sum2 = 0.0;
+  for (std::size_t i = 1; i < jittered.size(); ++i) {
+    const double dt = static_cast<double>(jittered[i].timestamp_ns - jittered[i - 1].timestamp_ns) * 1e-9 - 0.01;
+    sum2 += dt * dt;
+  }
+  // The difference of two independent jitters: σ √2.
+  EXPECT_NEAR(std::sqrt(sum2 / static_cast<double>(jittered.size() - 1)), 0.0015 * std::sqrt(2.0), 0.0003);
+}
+
+TEST(ImperfectSimulation, LayeredErrorStaysWithinTwentyPercentOfTheCleanTrial) {
+  std::printf("%-40s %10s %10s %10s %10s\n", "trial (RMSE deg)", "layered 9D", "layered 6D", "compl 9D",
+              "compl 6D");
+  double clean_9d = 0.0, clean_6d = 0.0;
+  for (const Trial& trial : kTrials) {
+    Score score;
+    const double l9 = run(trial, "layered", true, &score);
+    const double l6 = run(trial, "layered", false, nullptr);
+    const double c9 = run(trial, "complementary", true, nullptr);
+    const double c6 = run(trial, "complementary", false, nullptr);
+    std::printf("%-40s %10.3f %10.3f %10.3f %10.3f\n", trial.name, l9, l6, c9, c6);
+    const TrackerCounters& c = score.counters;
+    std::printf("  saturated rows %llu (gyro %llu), held rows %llu (gyro/accel/mag %llu/%llu/%llu), "
+                "duplicate time %llu\n",
+                static_cast<unsigned long long>(score.saturated_rows),
+                static_cast<unsigned long long>(c.gyro_saturated),
+                static_cast<unsigned long long>(score.held_rows), static_cast<unsigned long long>(c.gyro_held),
+                static_cast<unsigned long long>(c.accel_held), static_cast<unsigned long long>(c.mag_held),
+                static_cast<unsigned long long>(c.dropped_duplicate_time));
+    if (std::string(trial.name) == "clean") {
+      clean_9d = l9;
+      clean_6d = l6;
+      EXPECT_EQ(c.gyro_saturated + c.gyro_held + c.accel_held + c.mag_held + c.dropped_duplicate_time, 0u);
+      continue;
+    }
+    SCOPED_TRACE(trial.name);
+    if (c.gyro_saturated > 0) {
+      // What the gyro did not see above its rail is seen only by gravity and the field: the bridge
+      // and the catch-up bring the error down from 6.98° (9D) and 4.08° (6D) with neither to
+      // about 4.0° and 2.6°, still several times the clean trial's. Bounds with some margin.
+      EXPECT_LE(l9, 4.5);
+      EXPECT_LE(l6, 3.0);
+      EXPECT_LT(l9, c9);
+      continue;
+    }
+    EXPECT_LE(l9, 1.2 * clean_9d);
+    EXPECT_LE(l6, 1.2 * clean_6d);
+  }
+}
+
+TEST(ImperfectSimulation, ClipBridgeRecoversMostOfTheMissedRotation) {
+  // The same trial clipped and not (the noise streams are the same; the clamp comes last), so the
+  // rotation the clip hid is known reading by reading: the bridge must recover most of it.
+  sim::Simulation clean(scenario(kTrials[0]));
+  sim::Simulation clipped(scenario(kTrials[1]));
+  ClipBridge bridge;
+  Vec3 missed_rad = Vec3::Zero(), bridged_rad = Vec3::Zero();
+  double previous_t_s = 0.0, sum_missed2 = 0.0, sum_error2 = 0.0;
+  int clips = 0;
+  while (auto a = clean.advance_to_next_imu_row()) {
+    const auto b = clipped.advance_to_next_imu_row();
+    ASSERT_TRUE(b.has_value());
+    ASSERT_EQ(a->sample.timestamp_ns, b->sample.timestamp_ns);
+    const double t_s = static_cast<double>(a->sample.timestamp_ns) * 1e-9;
+    const double dt_s = t_s - previous_t_s;
+    previous_t_s = t_s;
+    unsigned axes = 0;
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(b->sample.gyro_rad_s(i)) == 5.0) axes |= 1u << i;
+    missed_rad += (a->sample.gyro_rad_s - b->sample.gyro_rad_s) * dt_s;
+    bridged_rad += bridge.update(b->sample.gyro_rad_s, dt_s, axes);
+    if (!bridge.active() && !missed_rad.isZero()) {
+      ++clips;
+      sum_missed2 += missed_rad.squaredNorm();
+      sum_error2 += (bridged_rad - missed_rad).squaredNorm();
+      missed_rad.setZero();
+      bridged_rad.setZero();
+    }
+  }
+  ASSERT_GT(clips, 50);
+  const double missed_rms = std::sqrt(sum_missed2 / clips), error_rms = std::sqrt(sum_error2 / clips);
+  std::printf("%d clips: missed rotation RMS %.4f rad, after the bridge %.4f rad\n", clips, missed_rms, error_rms);
+  EXPECT_GT(missed_rms, 0.05);
+  EXPECT_LT(error_rms, 0.15 * missed_rms);
+}
+
+TEST(ClipBridge, AParabolicPeakIsBridgedExactly) {
+  // ω = 6 − (t − 1)² on one axis, clipped at 5 between t = 0 and t = 2, sampled every 0.01 s: the
+  // lines through the readings beside the clip have the slopes at its edges to O(dt), and the area
+  // above the rail is ∫₀² (1 − (t − 1)²) dt = 4/3.
+  ClipBridge bridge;
+  double bridged = 0.0;
+  for (int k = -50; k <= 260; ++k) {
+    const double t = 0.01 * k;
+    const double w = 6.0 - (t - 1.0) * (t - 1.0);
+    const bool clipped = w >= 5.0;
+    bridged += bridge.update(Vec3(clipped ? 5.0 : w, 0.0, 0.0), k == -50 ? 0.0 : 0.01, clipped ? 1u : 0u).x();
+  }
+  EXPECT_FALSE(bridge.active());
+  EXPECT_NEAR(bridged, 4.0 / 3.0, 0.03);
+}
+
+}  // namespace
+}  // namespace imud::fusion
