@@ -135,6 +135,51 @@ TEST(ImuModel, SaturationClampsAtRange) {
   EXPECT_EQ(s.gyro_rad_s, Vec3(34.9, -34.9, 1.0));
 }
 
+TEST(ImuModel, HeldSensorRepeatsItsReadingAndAveragesTheRowsItStandsFor) {
+  // Gyro hold 2, accelerometer hold 3, interval means: a new reading on rows 0, 2, 4 (gyro) and 0, 3
+  // (accelerometer), each the mean of the rows' truths since the previous new reading (row 0 alone).
+  ImuParams p = clean_params();
+  p.interval_mean_points = 4;
+  p.gyro.hold = 2;
+  p.accel.hold = 3;
+  ImuModel imu(p);
+  std::vector<fusion::ImuSample> rows;
+  for (int k = 0; k < 6; ++k) {
+    TrueImuSignals truth;
+    truth.omega_body_rad_s = Vec3(k, 0.0, 0.0);
+    truth.specific_force_body_m_s2 = Vec3(0.0, 10.0 * k, 0.0);
+    rows.push_back(imu.measure(k * 10'000'000, truth));
+  }
+  const double gyro_x[] = {0, 0, 1.5, 1.5, 3.5, 3.5};  // (1 + 2) / 2, (3 + 4) / 2
+  const double accel_y[] = {0, 0, 0, 20, 20, 20};       // (10 + 20 + 30) / 3
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_EQ(rows[k].gyro_rad_s.x(), gyro_x[k]) << k;
+    EXPECT_EQ(rows[k].accel_m_s2->y(), accel_y[k]) << k;
+  }
+  // Instantaneous sensors take the truth of the row that makes the new reading.
+  p.interval_mean_points = 0;
+  ImuModel instant(p);
+  for (int k = 0; k < 3; ++k) {
+    TrueImuSignals truth;
+    truth.omega_body_rad_s = Vec3(k, 0.0, 0.0);
+    EXPECT_EQ(instant.measure(k * 10'000'000, truth).gyro_rad_s.x(), k == 1 ? 0.0 : k) << k;
+  }
+}
+
+TEST(ImuModel, DuplicateRowsComeAtTheirProbability) {
+  ImuParams p = clean_params();
+  p.duplicate_row_probability = 0.1;
+  ImuModel imu(p);
+  int duplicated = 0;
+  const int n = 100'000;
+  for (int k = 0; k < n; ++k) duplicated += imu.duplicate_row() ? 1 : 0;
+  // Binomial: σ = √(n p (1 − p)) ≈ 95.
+  EXPECT_NEAR(duplicated, 0.1 * n, 5 * 95);
+  p.ideal = true;
+  ImuModel ideal(p);
+  for (int k = 0; k < 1000; ++k) EXPECT_FALSE(ideal.duplicate_row());
+}
+
 TEST(ImuModel, QuantizationRoundsToResolution) {
   ImuParams p = clean_params();
   p.mag.resolution = 0.3;

@@ -161,8 +161,23 @@ TEST(Scenario, UnknownKeysAreNamed) {
     EXPECT_THAT(error_of(kBody + "[imu]\ninterval_mean_points = " + points + "\n"),
                 StartsWith("quiz.toml: imu.interval_mean_points: must be an integer in 0..1000"))
         << points;
+  for (const char* hold : {"0", "1001", "2.5"})
+    EXPECT_THAT(error_of(kBody + "[imu.accel]\nhold = " + hold + "\n"),
+                StartsWith("quiz.toml: imu.accel.hold: must be an integer in 1..1000"))
+        << hold;
+  EXPECT_THAT(error_of(kBody + "[imu]\nduplicate_rows = 0.6\n"), StartsWith("quiz.toml: imu.duplicate_rows"));
   // The line is added for finding it.
   EXPECT_THAT(error_of(kBody + "mas = 1\n"), HasSubstr("(line 4)"));
+}
+
+TEST(Scenario, ImperfectionKeysReachTheImu) {
+  const auto sc = parse_scenario(kBody + "[imu]\nduplicate_rows = 0.05\n[imu.gyro]\nhold = 2\nrange = 7.4\n"
+                                         "[imu.mag]\nhold = 10\n", "x");
+  EXPECT_EQ(sc.imu.duplicate_row_probability, 0.05);
+  EXPECT_EQ(sc.imu.gyro.hold, 2);
+  EXPECT_EQ(sc.imu.gyro.range, Vec3::Constant(7.4));
+  EXPECT_EQ(sc.imu.accel.hold, 1);
+  EXPECT_EQ(sc.imu.mag.hold, 10);
 }
 
 TEST(Scenario, OrientationNearUnitIsNormalizedFarFromUnitRejected) {
