@@ -160,12 +160,15 @@ int run_fuse(const FuseOptions& o) {
               static_cast<unsigned long long>(c.dropped_duplicate_time),
               static_cast<unsigned long long>(c.dropped_backward_time));
   std::printf("handled: gaps %llu, accel nonfinite %llu, mag nonfinite %llu, saturated "
-              "gyro/accel/mag %llu/%llu/%llu, accel rejected %llu, mag disturbed %llu, rest %llu\n",
+              "gyro/accel/mag %llu/%llu/%llu, held gyro/accel/mag %llu/%llu/%llu, accel rejected %llu, "
+              "mag disturbed %llu, rest %llu\n",
               static_cast<unsigned long long>(c.gaps), static_cast<unsigned long long>(c.accel_nonfinite),
               static_cast<unsigned long long>(c.mag_nonfinite),
               static_cast<unsigned long long>(c.gyro_saturated),
               static_cast<unsigned long long>(c.accel_saturated),
               static_cast<unsigned long long>(c.mag_saturated),
+              static_cast<unsigned long long>(c.gyro_held), static_cast<unsigned long long>(c.accel_held),
+              static_cast<unsigned long long>(c.mag_held),
               static_cast<unsigned long long>(c.accel_rejected),
               static_cast<unsigned long long>(c.mag_disturbed),
               static_cast<unsigned long long>(c.rest_samples));

@@ -51,7 +51,7 @@ const Quat& q_flu_frd() {
   return q;
 }
 
-constexpr std::array<std::pair<std::uint32_t, const char*>, 7> kStatusNames{{
+constexpr std::array<std::pair<std::uint32_t, const char*>, 8> kStatusNames{{
     {fusion::kStatusInitializing, "initializing"},
     {fusion::kStatusAtRest, "rest"},
     {fusion::kStatusAccelRejected, "accel_rejected"},
@@ -59,6 +59,7 @@ constexpr std::array<std::pair<std::uint32_t, const char*>, 7> kStatusNames{{
     {fusion::kStatusGap, "gap"},
     {fusion::kStatusSaturated, "saturated"},
     {fusion::kStatusClockRestart, "clock_restart"},
+    {fusion::kStatusHeld, "held"},
 }};
 
 json status_flags(std::uint32_t status) {
