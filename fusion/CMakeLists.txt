@@ -7,6 +7,8 @@ add_library(imud_fusion
   src/axis_remap.cpp
   src/sensor_calibration.cpp
   src/input_guard.cpp
+  src/saturation_detector.cpp
+  src/clip_bridge.cpp
   src/rest_detector.cpp
   src/filter.cpp
   src/complementary_filter.cpp
