@@ -3,10 +3,8 @@
 // makes a filter worse on real data fails here. The layered filter (the default) is checked on all
 // nine trials, in 9D and 6D, and against VQF's published-defaults scores on the same trials. The metric itself is checked first
 // against BROAD's definition, written out again below without Eigen's quaternion algebra.
+#include "broad_data.hpp"  // tests/support
 #include "imud/formats/euroc_csv.hpp"
-#include "imud/formats/line_reader.hpp"
-#include "imud/formats/number_text.hpp"
-#include "imud/formats/tum_trajectory.hpp"
 #include "imud/fusion/metrics.hpp"
 #include "imud/fusion/offline_smoother.hpp"
 #include "imud/fusion/tracker.hpp"
@@ -27,8 +25,7 @@
 namespace imud::fusion {
 namespace {
 
-// Unpacked from tests/data/broad/broad.tar.xz by the build (cmake/broad_data.cmake).
-const std::string kBroadDir = std::string(IMUD_BROAD_DIR) + "/";
+using test::kBroadDir;
 
 struct Trial {
   std::vector<StampedOrientation> truth;
@@ -38,21 +35,11 @@ struct Trial {
 
 std::optional<Trial> load_trial(const std::string& name) {
   Trial t;
-  t.imu_path = kBroadDir + name + ".imu.csv";
-  const std::string truth_path = kBroadDir + name + ".truth.tum";
-  const std::string ranges_path = kBroadDir + name + ".movement.csv";
-  for (const auto& p : {t.imu_path, truth_path, ranges_path})
-    if (!std::filesystem::exists(p)) return std::nullopt;
-  for (const auto& pose : formats::read_tum_file(truth_path))
-    t.truth.push_back({pose.timestamp_ns, pose.q_world_body});
-  formats::LineReader lines(ranges_path);
-  std::string_view line;
-  while (lines.next(line)) {
-    if (line.empty() || line.front() == '#') continue;
-    std::string_view f[2];
-    if (formats::split_fields(line, ',', f, 2) != 2) continue;
-    t.ranges.push_back({*formats::parse_int64(f[0]), *formats::parse_int64(f[1])});
-  }
+  t.imu_path = test::broad_file(name, ".imu.csv");
+  for (const char* suffix : {".imu.csv", ".truth.tum", ".movement.csv"})
+    if (!std::filesystem::exists(test::broad_file(name, suffix))) return std::nullopt;
+  t.truth = test::read_broad_truth(name);
+  t.ranges = test::read_broad_movement(name);
   return t;
 }
 
