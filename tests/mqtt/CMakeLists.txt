@@ -10,6 +10,6 @@ imud_add_test_suite(imud_mqtt_tests
   mqtt_tls_test.cpp
 )
 target_include_directories(imud_mqtt_tests PRIVATE ../e2e)
-target_link_libraries(imud_mqtt_tests PRIVATE imud_daemon_core PkgConfig::libmosquitto)
+target_link_libraries(imud_mqtt_tests PRIVATE imud_daemon_core imud_tcp_client PkgConfig::libmosquitto)
 add_dependencies(imud_mqtt_tests imud)
 imud_glue_code(imud_mqtt_tests)
