@@ -22,6 +22,11 @@ class TempDir {
     name.push_back('\0');
     if (::mkdtemp(name.data()) == nullptr) throw std::runtime_error("mkdtemp " + pattern + " failed");
     path_ = name.data();
+    // mkdtemp makes it 0700; 0755 lets the daemons some tests start read what is written here when
+    // they drop privileges (mosquitto, started as root, runs as the user mosquitto).
+    std::filesystem::permissions(path_, std::filesystem::perms::owner_all | std::filesystem::perms::group_read |
+                                            std::filesystem::perms::group_exec | std::filesystem::perms::others_read |
+                                            std::filesystem::perms::others_exec);
   }
   ~TempDir() {
     std::error_code ec;
