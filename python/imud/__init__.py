@@ -48,7 +48,7 @@ class FuseResult:
     accel_rejected, mag_disturbed, initializing   (N,) bool, from status
     accepted  (N,) bool: the tracker made an estimate (False: dropped, see counters)
     counters  dict: the tracker's counts (samples_in, dropped_*, gaps, rest_samples, …)
-    state     dict: the filter's final state (see LayeredFilter.state)
+    state     dict: the filter's final state (see LayeredFilter.state); None for offline=True
     """
 
     _fields = ("quat", "bias", "status", "rest", "accel_rejected", "mag_disturbed", "initializing", "accepted",
@@ -81,11 +81,13 @@ class FuseResult:
         return f"FuseResult({len(self)} samples, {int(self.accepted.sum())} estimates)"
 
 
-def fuse(gyr, acc, mag=None, dt=None, filter="layered", *, timestamps_ns=None, settings=None, **keywords):
-    return FuseResult(_imud.fuse(gyr, acc, mag, timestamps_ns, dt, filter, _merged(settings, keywords)))
+def fuse(gyr, acc, mag=None, dt=None, filter="layered", *, timestamps_ns=None, offline=False, settings=None,
+         **keywords):
+    return FuseResult(_imud.fuse(gyr, acc, mag, timestamps_ns, dt, filter, _merged(settings, keywords),
+                                 bool(offline)))
 
 
-fuse.__doc__ = f"""fuse(gyr, acc, mag=None, dt=None, filter="layered", *, timestamps_ns=None, settings=None, **keywords)
+fuse.__doc__ = f"""fuse(gyr, acc, mag=None, dt=None, filter="layered", *, timestamps_ns=None, offline=False, settings=None, **keywords)
 
     Runs imud's tracker (the code the daemon and `imuctl fuse` run: input rules, rest detection and
     rest bias, then the filter) over a recording and returns a FuseResult, one row per sample.
@@ -97,6 +99,8 @@ fuse.__doc__ = f"""fuse(gyr, acc, mag=None, dt=None, filter="layered", *, timest
     timestamps_ns  (N,) int64, one per row (rows out of order are dropped, as the tracker drops
          them: accepted is False there)
     filter  "layered" (default), "complementary" or "gyro"
+    offline  True: the offline smoother (`imuctl fuse --offline`): a forward and a backward pass over
+         the whole recording, combined per sample; the same settings apply to both passes
 
     Settings have the configuration file's names, units and ranges: the device's latency_s (layered
     filter only) and gap_threshold_s, and the keys of [device.layered], given as keywords

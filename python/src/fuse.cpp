@@ -5,6 +5,7 @@
 #include "filter_state_adapter.hpp"
 #include "settings_adapter.hpp"
 
+#include "imud/fusion/offline_smoother.hpp"
 #include "imud/fusion/tracker.hpp"
 
 #include <pybind11/stl.h>
@@ -91,6 +92,9 @@ py::dict counters_dict(const fusion::TrackerCounters& c) {
   d["accel_implausible"] = c.accel_implausible;
   d["mag_implausible"] = c.mag_implausible;
   d["gaps"] = c.gaps;
+  d["gyro_held"] = c.gyro_held;
+  d["accel_held"] = c.accel_held;
+  d["mag_held"] = c.mag_held;
   d["gyro_saturated"] = c.gyro_saturated;
   d["accel_saturated"] = c.accel_saturated;
   d["mag_saturated"] = c.mag_saturated;
@@ -100,49 +104,99 @@ py::dict counters_dict(const fusion::TrackerCounters& c) {
   return d;
 }
 
-py::dict fuse(py::handle gyr, py::handle acc, py::handle mag, py::handle timestamps_ns, py::handle dt_s,
-              const std::string& filter, const py::dict& settings) {
-  const Inputs in(gyr, acc, mag, timestamps_ns, dt_s);
-  fusion::Tracker tracker(tracker_config(filter, settings));
-  const ssize n = in.size();
-  DoubleArray quat({n, ssize{4}});
-  DoubleArray bias({n, ssize{3}});
-  py::array_t<std::uint32_t> status(n);
-  py::array_t<bool> accepted(n);
-  double* q_out = quat.mutable_data();
-  double* b_out = bias.mutable_data();
-  std::uint32_t* s_out = status.mutable_data();
-  bool* a_out = accepted.mutable_data();
-  {
-    py::gil_scoped_release unlocked;  // the arrays are held above; nothing here touches Python
+/// The output arrays of one fuse call, a row per input row; a row the tracker dropped is nan. The
+/// pointers are taken while the GIL is held, so the loops can fill them without it.
+class Outputs {
+ public:
+  explicit Outputs(ssize n)
+      : quat_({n, ssize{4}}), bias_({n, ssize{3}}), status_(n), accepted_(n), q_(quat_.mutable_data()),
+        b_(bias_.mutable_data()), s_(status_.mutable_data()), a_(accepted_.mutable_data()) {}
+
+  void dropped(ssize i) {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    fusion::ImuSample sample;
-    for (ssize i = 0; i < n; ++i) {
-      in.sample(i, sample);
-      const auto e = tracker.update(sample);
-      a_out[i] = e.has_value();
-      if (!e) {
-        for (int k = 0; k < 4; ++k) q_out[4 * i + k] = nan;
-        for (int k = 0; k < 3; ++k) b_out[3 * i + k] = nan;
-        s_out[i] = 0;
-        continue;
-      }
-      const fusion::Quat& q = e->q_world_body;
-      q_out[4 * i] = q.w();
-      q_out[4 * i + 1] = q.x();
-      q_out[4 * i + 2] = q.y();
-      q_out[4 * i + 3] = q.z();
-      for (int k = 0; k < 3; ++k) b_out[3 * i + k] = e->gyro_bias_rad_s(k);
-      s_out[i] = e->status;
-    }
+    for (int k = 0; k < 4; ++k) q_[4 * i + k] = nan;
+    for (int k = 0; k < 3; ++k) b_[3 * i + k] = nan;
+    s_[i] = 0;
+    a_[i] = false;
   }
+
+  void set(ssize i, const fusion::Estimate& e) {
+    const fusion::Quat& q = e.q_world_body;
+    q_[4 * i] = q.w();
+    q_[4 * i + 1] = q.x();
+    q_[4 * i + 2] = q.y();
+    q_[4 * i + 3] = q.z();
+    for (int k = 0; k < 3; ++k) b_[3 * i + k] = e.gyro_bias_rad_s(k);
+    s_[i] = e.status;
+    a_[i] = true;
+  }
+
+  void into(py::dict& result) const {
+    result["quat"] = quat_;
+    result["bias"] = bias_;
+    result["status"] = status_;
+    result["accepted"] = accepted_;
+  }
+
+ private:
+  DoubleArray quat_;
+  DoubleArray bias_;
+  py::array_t<std::uint32_t> status_;
+  py::array_t<bool> accepted_;
+  double* q_;
+  double* b_;
+  std::uint32_t* s_;
+  bool* a_;
+};
+
+py::dict fuse(py::handle gyr, py::handle acc, py::handle mag, py::handle timestamps_ns, py::handle dt_s,
+              const std::string& filter, const py::dict& settings, bool offline) {
+  const Inputs in(gyr, acc, mag, timestamps_ns, dt_s);
+  const fusion::TrackerConfig config = tracker_config(filter, settings);
+  const ssize n = in.size();
+  Outputs out(n);
   py::dict result;
-  result["quat"] = quat;
-  result["bias"] = bias;
-  result["status"] = status;
-  result["accepted"] = accepted;
-  result["counters"] = counters_dict(tracker.counters());
-  result["state"] = filter_state(tracker.filter());
+  if (offline) {
+    fusion::OfflineParams params;
+    params.tracker = config;
+    if (const auto error = fusion::offline_params_error(params)) throw py::value_error(*error);
+    fusion::TrackerCounters counters;
+    {
+      py::gil_scoped_release unlocked;
+      std::vector<fusion::ImuSample> samples(static_cast<std::size_t>(n));
+      for (ssize i = 0; i < n; ++i) in.sample(i, samples[static_cast<std::size_t>(i)]);
+      const std::vector<fusion::Estimate> estimates = fusion::smooth_offline(samples, params, &counters);
+      // One estimate per accepted row, in row order; the tracker accepts a row only with a time after
+      // the last accepted one, so the next estimate belongs to the next row that carries its time.
+      std::size_t j = 0;
+      std::int64_t last_ns = std::numeric_limits<std::int64_t>::min();
+      for (ssize i = 0; i < n; ++i) {
+        const std::int64_t t_ns = samples[static_cast<std::size_t>(i)].timestamp_ns;
+        if (j < estimates.size() && estimates[j].timestamp_ns == t_ns && t_ns > last_ns) {
+          out.set(i, estimates[j++]);
+          last_ns = t_ns;
+        } else {
+          out.dropped(i);
+        }
+      }
+    }
+    result["counters"] = counters_dict(counters);
+    result["state"] = py::none();  // two passes: no one filter state to return
+  } else {
+    fusion::Tracker tracker(config);
+    {
+      py::gil_scoped_release unlocked;  // the arrays are held above; nothing here touches Python
+      fusion::ImuSample sample;
+      for (ssize i = 0; i < n; ++i) {
+        in.sample(i, sample);
+        if (const auto e = tracker.update(sample)) out.set(i, *e);
+        else out.dropped(i);
+      }
+    }
+    result["counters"] = counters_dict(tracker.counters());
+    result["state"] = filter_state(tracker.filter());
+  }
+  out.into(result);
   return result;
 }
 
@@ -187,9 +241,10 @@ void bind_fuse(py::module_& m) {
   m.attr("STATUS_GAP") = static_cast<std::uint32_t>(fusion::kStatusGap);
   m.attr("STATUS_SATURATED") = static_cast<std::uint32_t>(fusion::kStatusSaturated);
   m.attr("STATUS_CLOCK_RESTART") = static_cast<std::uint32_t>(fusion::kStatusClockRestart);
+  m.attr("STATUS_HELD") = static_cast<std::uint32_t>(fusion::kStatusHeld);
   m.def("filter_names", &fusion::known_filter_names);
   m.def("fuse", &fuse, py::arg("gyr"), py::arg("acc"), py::arg("mag"), py::arg("timestamps_ns"), py::arg("dt"),
-        py::arg("filter"), py::arg("settings"));
+        py::arg("filter"), py::arg("settings"), py::arg("offline"));
   m.def("tracker_loop_seconds", &tracker_loop_seconds, py::arg("gyr"), py::arg("acc"), py::arg("mag"),
         py::arg("timestamps_ns"), py::arg("dt"), py::arg("filter"), py::arg("settings"));
 }

@@ -49,6 +49,14 @@ def test_fuse_equals_imuctl_9d(imuctl, tmp_path, wobble_csv, filter):
     assert_same_as_imuctl(imuctl, tmp_path, wobble_csv, filter=filter)
 
 
+def test_offline_equals_imuctl_fuse_offline(imuctl, tmp_path, wobble_csv):
+    assert_same_as_imuctl(imuctl, tmp_path, wobble_csv, cli=["--offline"], offline=True)
+    _, online = fuse_file(wobble_csv)
+    _, smoothed = fuse_file(wobble_csv, offline=True)
+    assert smoothed.state is None
+    assert np.abs(online.quat - smoothed.quat).max() > 1e-4
+
+
 def test_settings_reach_the_filter_as_imuctl_gives_them(imuctl, tmp_path, wobble_csv):
     assert_same_as_imuctl(imuctl, tmp_path, wobble_csv,
                           cli=["--layered.accel_tau_s", "0.5", "--layered.mag.norm_tolerance", "0.05",
