@@ -61,8 +61,12 @@ std::int64_t InputGuard::gap_threshold_ns() const {
 
 bool InputGuard::repeats(const Eigen::Vector3d& reading, std::int64_t timestamp_ns, LastReading& previous) {
   constexpr auto kMaxHoldNs = static_cast<std::int64_t>(kMaxHold_s * 1e9);
-  const bool repeat =
-      previous.value && *previous.value == reading && timestamp_ns - previous.timestamp_ns < kMaxHoldNs;
+  // The streams' clocks can be anywhere in int64 (the guard sees them before any time check): an
+  // interval that does not fit is not a short hold.
+  std::int64_t since_ns = 0;
+  const bool recent = previous.value && !__builtin_sub_overflow(timestamp_ns, previous.timestamp_ns, &since_ns) &&
+                      since_ns < kMaxHoldNs;
+  const bool repeat = recent && *previous.value == reading;
   if (previous.value) {
     previous.rows = std::min(previous.rows + 1, kRepeatWindow);
     previous.repeat_fraction += ((repeat ? 1.0 : 0.0) - previous.repeat_fraction) / previous.rows;

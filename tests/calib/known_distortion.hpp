@@ -18,11 +18,20 @@ struct KnownDistortion {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> normal;
     std::uniform_real_distribution<double> h_norm(20.0, 60.0), eigen(0.8, 1.25);
-    const Eigen::Vector3d dir(normal(rng), normal(rng), normal(rng));
+    // One draw per statement: the order of a call's arguments is unspecified (g++ and clang++ draw
+    // them in opposite orders, so `Vector3d(d(rng), d(rng), d(rng))` gave each compiler its own
+    // distortion). Last component first, the order the documented seeds' tables were made in.
+    const auto draw = [&rng](auto& distribution, int n) {
+      Eigen::Vector4d v = Eigen::Vector4d::Zero();
+      for (int k = n - 1; k >= 0; --k) v(k) = distribution(rng);
+      return v;
+    };
+    const Eigen::Vector3d dir = draw(normal, 3).head<3>();
     hard_iron_uT = h_norm(rng) * dir.normalized();
-    const Eigen::Quaterniond axes = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
+    const Eigen::Vector4d wxyz = draw(normal, 4);
+    const Eigen::Quaterniond axes = Eigen::Quaterniond(wxyz(0), wxyz(1), wxyz(2), wxyz(3)).normalized();
     const Eigen::Matrix3d r = axes.toRotationMatrix();
-    const Eigen::Vector3d lambda(eigen(rng), eigen(rng), eigen(rng));
+    const Eigen::Vector3d lambda = draw(eigen, 3).head<3>();
     soft_iron = r * lambda.asDiagonal() * r.transpose();
     soft_iron_inverse = soft_iron.inverse();
   }
