@@ -37,7 +37,7 @@ void BM_Offline(benchmark::State& state) {
   OfflineParams params;
   for (auto _ : state) {
     std::size_t n = 0;
-    smooth_offline(samples, params, [&n](const Estimate& e) {
+    smooth_offline(samples, params, [&n](std::size_t, const Estimate& e) {
       benchmark::DoNotOptimize(e.q_world_body);
       ++n;
     });

@@ -153,7 +153,7 @@ int run_fuse(const FuseOptions& o) {
     }
     fusion::OfflineParams offline;
     offline.tracker = config;
-    offline_counters = fusion::smooth_offline(samples, offline, [&](const fusion::Estimate& e) {
+    offline_counters = fusion::smooth_offline(samples, offline, [&](std::size_t, const fusion::Estimate& e) {
       writer.write(formats::TumPose{e.timestamp_ns, Eigen::Vector3d::Zero(), e.q_world_body});
       ++written;
     });

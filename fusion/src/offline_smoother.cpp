@@ -182,7 +182,7 @@ std::optional<std::string> offline_params_error(const OfflineParams& params) {
 }
 
 TrackerCounters smooth_offline(std::span<const ImuSample> samples, const OfflineParams& params,
-                               const std::function<void(const Estimate&)>& sink) {
+                               const OfflineSink& sink) {
   if (const auto error = offline_params_error(params)) throw std::invalid_argument(*error);
   if (samples.size() > UINT32_MAX) throw std::invalid_argument("more than 2^32 samples");
   const LayerTaus taus = layer_taus(params.tracker);
@@ -282,7 +282,7 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
               .normalized();
     }
     if (lead_s) e.q_world_body = (e.q_world_body * exp_rotation_vector_fast(e.omega_body_rad_s * *lead_s)).normalized();
-    sink(e);
+    sink(accepted[j], e);
   }
   return tracker.counters();
 }
@@ -291,7 +291,7 @@ std::vector<Estimate> smooth_offline(std::span<const ImuSample> samples, const O
                                      TrackerCounters* counters) {
   std::vector<Estimate> out;
   out.reserve(samples.size());
-  const TrackerCounters c = smooth_offline(samples, params, [&out](const Estimate& e) { out.push_back(e); });
+  const TrackerCounters c = smooth_offline(samples, params, [&out](std::size_t, const Estimate& e) { out.push_back(e); });
   if (counters) *counters = c;
   return out;
 }

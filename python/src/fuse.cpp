@@ -165,20 +165,10 @@ py::dict fuse(py::handle gyr, py::handle acc, py::handle mag, py::handle timesta
       py::gil_scoped_release unlocked;
       std::vector<fusion::ImuSample> samples(static_cast<std::size_t>(n));
       for (ssize i = 0; i < n; ++i) in.sample(i, samples[static_cast<std::size_t>(i)]);
-      const std::vector<fusion::Estimate> estimates = fusion::smooth_offline(samples, params, &counters);
-      // One estimate per accepted row, in row order; the tracker accepts a row only with a time after
-      // the last accepted one, so the next estimate belongs to the next row that carries its time.
-      std::size_t j = 0;
-      std::int64_t last_ns = std::numeric_limits<std::int64_t>::min();
-      for (ssize i = 0; i < n; ++i) {
-        const std::int64_t t_ns = samples[static_cast<std::size_t>(i)].timestamp_ns;
-        if (j < estimates.size() && estimates[j].timestamp_ns == t_ns && t_ns > last_ns) {
-          out.set(i, estimates[j++]);
-          last_ns = t_ns;
-        } else {
-          out.dropped(i);
-        }
-      }
+      for (ssize i = 0; i < n; ++i) out.dropped(i);  // until the smoother says which rows it kept
+      counters = fusion::smooth_offline(samples, params, [&out](std::size_t i, const fusion::Estimate& e) {
+        out.set(static_cast<ssize>(i), e);
+      });
     }
     result["counters"] = counters_dict(counters);
     result["state"] = py::none();  // two passes: no one filter state to return

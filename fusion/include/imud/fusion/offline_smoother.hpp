@@ -32,6 +32,7 @@
 #include "imud/fusion/tracker.hpp"
 #include "imud/fusion/tracker_counters.hpp"
 
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <span>
@@ -58,8 +59,10 @@ std::optional<std::string> offline_params_error(const OfflineParams& params);
 /// one estimate per sample the tracker accepts, in time order, with the forward pass's rate, bias
 /// and status. Returns the forward pass's counters (what was dropped and why). Throws
 /// std::invalid_argument for invalid params.
+/// `sink` gets each estimate with the position in `samples` of the sample it is for.
+using OfflineSink = std::function<void(std::size_t sample_index, const Estimate&)>;
 TrackerCounters smooth_offline(std::span<const ImuSample> samples, const OfflineParams& params,
-                               const std::function<void(const Estimate&)>& sink);
+                               const OfflineSink& sink);
 
 /// The same, collected.
 std::vector<Estimate> smooth_offline(std::span<const ImuSample> samples, const OfflineParams& params,
