@@ -277,8 +277,8 @@ std::optional<double> LayeredFilter::correct_heading(const Vec3& mag, const Quat
   } else {
     error_rad = std::atan2(east, north);
   }
-  // Catching up after a clip: the time constant is kCatchUpTauFraction of the steady one.
-  double k = (catching_up_ ? -std::expm1(-dt_s / (kCatchUpTauFraction * params_.mag_tau_s)) : coeffs_.mag_gain) * factor;
+  // Catching up after a clip: the time constant is heading_catch_up_tau_s() (layered_filter.hpp).
+  double k = (catching_up_ ? -std::expm1(-dt_s / heading_catch_up_tau_s(params_)) : coeffs_.mag_gain) * factor;
   const bool steady = mag_init_gain_ == 0.0 && factor == 1.0;
   if (mag_init_gain_ > 0.0) {
     // The first N readings are averaged (gain 1/N) until that is weaker than the steady gain. After

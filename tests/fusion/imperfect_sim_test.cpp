@@ -187,10 +187,11 @@ TEST(ImperfectSimulation, LayeredErrorStaysWithinTwentyPercentOfTheCleanTrial) {
     if (c.gyro_saturated > 0) {
       // What the gyro did not see above its rail is seen only by gravity and the field: the bridge
       // laid along the path and the catch-up bring the error down from 6.98° (9D) and 4.08° (6D)
-      // with neither to about 2.8° and 1.7° (4.0° and 2.6° with the bridge laid at the clip's
-      // end), still several times the clean trial's: during a clip (15 % of the rows here) the
-      // estimate lags by what the rail hides until the clip closes. Bounds with some margin.
-      EXPECT_LE(l9, 3.1);
+      // with neither to about 2.4° and 1.7° (4.0° and 2.6° with the bridge laid at the clip's
+      // end; 2.8° in 9D with the heading catching up at 5 s instead of 1 s), still several times
+      // the clean trial's: during a clip (15 % of the rows here) the estimate lags by what the
+      // rail hides until the clip closes. Bounds with some margin.
+      EXPECT_LE(l9, 2.65);
       EXPECT_LE(l6, 1.9);
       EXPECT_LT(l9, c9);
       continue;
@@ -341,8 +342,9 @@ TEST(ClipBridge, AClipDuringATurnAboutAnotherAxisIsLaidAlongTheTurn) {
 TEST(ImperfectSimulation, ARateThatSitsAtTheRailIsHeldByTheCatchUp) {
   // The built-in tumbling spins at about 3 rad/s; a rail at 2.95 rad/s pins that axis on most rows
   // and its noise crosses the rail all the time, so no clip is a peak the bridge can lay: what holds
-  // the estimate is gravity and the field catching up after every clip. Measured 18.8° 9D total;
-  // with the heading alone catching up, 25.8° (and 19.5° before the bridge was laid along the path).
+  // the estimate is gravity and the field catching up after every clip. Measured 19.1° 9D total
+  // (18.8° with the heading catching up at 5 s instead of 1 s); with the heading alone catching up,
+  // 25.8° (and 19.5° before the bridge was laid along the path).
   const std::string text = std::string(*sim::builtin_scenario_toml("tumbling")) + "\n[imu.gyro]\nrange = 2.95\n";
   sim::Scenario sc = sim::parse_scenario(text, "tumbling clipped");
   sc.duration_ns = 60'000'000'000;

@@ -133,7 +133,7 @@ std::optional<double> ReferenceLayeredFilter::correct_heading(const Vec3& mag, c
   if (dt_s > 0.0) last_heading_dt_s_ = dt_s;
   // Obvious form: the gain from its formula on every correction (the fast filter caches it). A zero
   // interval keeps the last positive one's (the fast filter's cache), the catch-up gain is as there.
-  double k = (catching_up_ ? first_order_gain(dt_s, kCatchUpTauFraction * params_.mag_tau_s)
+  double k = (catching_up_ ? first_order_gain(dt_s, heading_catch_up_tau_s(params_))
                            : (last_heading_dt_s_ > 0.0 ? first_order_gain(last_heading_dt_s_, params_.mag_tau_s) : 0.0)) *
              factor;
   const bool steady = mag_init_gain_ == 0.0 && factor == 1.0;

@@ -55,6 +55,12 @@ inline constexpr double kMaxLatency_s = 0.05;
 ///   where no peak can be bridged: 1/3 18.8° and 22.2°; with the heading alone catching up, 25.8°
 ///   and 40.1°.
 /// One fraction for both: 1/3 costs the first case 0.2° and saves the second 7–18°.
+/// The heading layer catches up with the tilt layer's catch-up time constant, not with 1/3 of its
+/// own (heading_catch_up_tau_s): the catch-up lasts accel_tau_s (3 s), and at 1/3 of mag_tau_s
+/// (5 s) the heading would have corrected only 45 % of what the clip added by then, at 1 s 95 %.
+/// The field has no kinetic part to let in (the reason the tilt layer cannot go faster), only its
+/// noise, which a second's readings average down. Same trials, heading at 5 s → 1 s: 2.78° → 2.40°
+/// (9D; 6D is the tilt layer alone, unchanged at 1.68°), tumbling (clipped at 2.95 and 2.9 rad/s) 18.8° → 19.1° and 22.2° → 22.5°.
 inline constexpr double kCatchUpTauFraction = 1.0 / 3.0;
 /// A magnetometer silent this long [s] counts as gone for the bias from the heading layer (its
 /// last reading no longer stands for the time since); any slower field still corrects heading.
@@ -124,6 +130,12 @@ struct LayeredParams {
   /// Strapdown method of the inertial layer when rates_are_interval_means is false.
   IntegratorKind integrator = IntegratorKind::coning;
 };
+
+/// Time constant of the heading correction while catching up after a clip [s]: the tilt layer's
+/// (kCatchUpTauFraction · accel_tau_s, 1 s by default), or the steady one if that is shorter.
+inline double heading_catch_up_tau_s(const LayeredParams& p) {
+  return kCatchUpTauFraction * (p.accel_tau_s < p.mag_tau_s ? p.accel_tau_s : p.mag_tau_s);
+}
 
 /// What the layers corrected since the last bias update (one bias window).
 struct LayeredBiasWindow {
@@ -245,8 +257,8 @@ class LayeredFilter final : public OrientationFilter {
   /// from the last reading, and the next new reading is integrated over the whole time since it.
   void propagate(const Vec3& omega_body_rad_s, double dt_s, bool held);
   /// After a gyro clip: what the bridge missed is an orientation error the gyro cannot see, so for
-  /// accel_tau_s seconds the tilt low-pass and the heading correction run with kCatchUpTauFraction
-  /// of their time constants.
+  /// accel_tau_s seconds the tilt low-pass runs with kCatchUpTauFraction of its time constant and
+  /// the heading correction with heading_catch_up_tau_s().
   void start_catch_up();
   /// Tilt layer from one accelerometer reading; returns the world rotation (x, y) it applied, or
   /// nullopt when the reading gave none.
