@@ -9,6 +9,23 @@ void ClipBridge::reset() {
   s_ = ClipBridgeState{};
 }
 
+Vec3 ClipBridge::predicted_missed_rad() const {
+  Vec3 out = Vec3::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const Axis& a = s_.axes[i];
+    if (a.phase == Phase::free || !(a.entry_slope > 0.0) || !(a.peak_curvature > 0.0)) continue;
+    const double c = a.peak_curvature;
+    const double variance = a.peak_curvature2 - c * c;
+    if (a.peaks < kMinPeaksToPredict || variance > kCurvatureSpread * kCurvatureSpread * c * c) continue;
+    const double peak_s = 2.0 * a.entry_slope / c;  // where the parabola is back at the rail
+    const double tau = std::clamp(s_.t_s - a.t_enter, 0.0, peak_s);
+    const double side = a.rail < 0.0 ? -1.0 : 1.0;
+    const double area_rad = tau * tau * (0.5 * a.entry_slope - c * tau / 6.0);
+    out(i) = side * std::min(area_rad, kMaxAreaFactor * a.peak_area_rad);
+  }
+  return out;
+}
+
 bool ClipBridge::active() const {
   for (const Axis& a : s_.axes)
     if (a.phase != Phase::free) return true;
@@ -125,7 +142,13 @@ double ClipBridge::axis_update(int axis, double v, bool clipped) {
       const double span_s = t_exit - a.t_enter;
       if (!(a.entry_slope > 0.0) || !(exit_slope < 0.0) || !(span_s > 0.0)) return 0.0;  // no peak: nothing added
       lay(axis, s, a.t_enter, t_exit, a.entry_slope, exit_slope);
-      return s * span_s * span_s * (a.entry_slope - exit_slope) / 12.0;
+      const double area_rad = span_s * span_s * (a.entry_slope - exit_slope) / 12.0;
+      a.peaks = std::min(a.peaks + 1, kCurvatureMemory);
+      const double curvature = (a.entry_slope - exit_slope) / span_s;
+      a.peak_curvature += (curvature - a.peak_curvature) / a.peaks;
+      a.peak_curvature2 += (curvature * curvature - a.peak_curvature2) / a.peaks;
+      a.peak_area_rad += (area_rad - a.peak_area_rad) / a.peaks;
+      return s * area_rad;
     }
   }
   return 0.0;

@@ -477,6 +477,12 @@ void LayeredFilter::update(const FilterStep& step) {
   }
 
   q_world_body_ = vertical_times(q_heading_, q6);
+  // Inside a clip the published orientation carries the bridge's guess of what the rail hides so
+  // far (the state does not: the bridge lays the measured peak when the clip closes).
+  if (clipped_) {
+    const Vec3 predicted_rad = clip_bridge_.predicted_missed_rad();
+    if (!predicted_rad.isZero()) q_world_body_ = (q_world_body_ * exp_rotation_vector_fast(predicted_rad)).normalized();
+  }
   if (params_.output_lead_s) {
     q_world_body_ = (q_world_body_ * exp_rotation_vector_fast(omega_rad_s * *params_.output_lead_s)).normalized();
   }

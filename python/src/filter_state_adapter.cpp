@@ -31,6 +31,10 @@ void fields(V& v, fusion::ClipAxisState& s) {
   v("entry_slope", s.entry_slope);
   v("t_enter", s.t_enter);
   v("t_last_clipped", s.t_last_clipped);
+  v("peak_curvature", s.peak_curvature);
+  v("peak_curvature2", s.peak_curvature2);
+  v("peak_area_rad", s.peak_area_rad);
+  v("peaks", s.peaks);
 }
 
 template <class V>

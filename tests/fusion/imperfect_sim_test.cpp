@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <optional>
+#include <random>
 #include <vector>
 #include <numbers>
 #include <string>
@@ -186,13 +187,15 @@ TEST(ImperfectSimulation, LayeredErrorStaysWithinTwentyPercentOfTheCleanTrial) {
     SCOPED_TRACE(trial.name);
     if (c.gyro_saturated > 0) {
       // What the gyro did not see above its rail is seen only by gravity and the field: the bridge
-      // laid along the path and the catch-up bring the error down from 6.98° (9D) and 4.08° (6D)
-      // with neither to about 2.4° and 1.7° (4.0° and 2.6° with the bridge laid at the clip's
-      // end; 2.8° in 9D with the heading catching up at 5 s instead of 1 s), still several times
-      // the clean trial's: during a clip (15 % of the rows here) the estimate lags by what the
-      // rail hides until the clip closes. Bounds with some margin.
-      EXPECT_LE(l9, 2.65);
-      EXPECT_LE(l6, 1.9);
+      // laid along the path, the catch-up and the guess inside open clips bring the error down
+      // from 6.98° (9D) and 4.08° (6D) with none of them to 1.53° and 1.12°. Without the guess
+      // 2.39° and 1.68°: during a clip (15 % of the rows here) the estimate lagged by what the
+      // rail hides until the clip closed (5.2° RMS on those rows, 2.4° with the guess; 1.3° on
+      // the rest); with the heading catching up at 5 s instead of 1 s, 2.78° in 9D; with the
+      // bridge laid at the clip's end, 4.0° and 2.6°. Still about twice the clean trial's.
+      // Bounds with some margin.
+      EXPECT_LE(l9, 1.7);
+      EXPECT_LE(l6, 1.25);
       EXPECT_LT(l9, c9);
       continue;
     }
@@ -250,6 +253,100 @@ TEST(ImperfectSimulation, ClipBridgeRecoversMostOfTheMissedRotation) {
   std::printf("%d clips: missed rotation RMS %.4f rad, after the bridge %.4f rad\n", clips, missed_rms, error_rms);
   EXPECT_GT(missed_rms, 0.05);
   EXPECT_LT(error_rms, 0.15 * missed_rms);
+}
+
+TEST(ClipBridgePrediction, APeakLikeTheOnesBeforeIsPredictedInsideTheClip) {
+  // x swings as 6 cos(2π · 0.5 t) rad/s through rails at ±5 (100 Hz): every clip is the same
+  // peak, 0.373 s long and 0.249 rad above the rail (2/3 · 1 rad/s · 0.373 s for its parabola; the
+  // cosine's own area, integrated below, is what is compared). Until three peaks are bridged
+  // there is no prediction; from then on, the prediction inside a clip is the area the rail has
+  // hidden so far, to a few percent (the cosine is a parabola near its top to 3 %).
+  ClipBridge bridge;
+  constexpr double kDt = 0.01, kRail = 5.0;
+  double hidden_rad = 0.0;  // the true area above the rail since this clip began
+  int clips = 0, checked = 0;
+  double worst_relative = 0.0;
+  bool was_clipped = false;
+  for (int k = 1; k <= 1200; ++k) {
+    const double t = k * kDt;
+    // The reading is the interval mean of the rate over (t − dt, t]: the cosine's exact integral.
+    const double w = 2.0 * std::numbers::pi * 0.5;
+    const double mean = 6.0 * (std::sin(w * t) - std::sin(w * (t - kDt))) / (w * kDt);
+    const bool clipped = std::abs(mean) >= kRail;
+    const double read = std::clamp(mean, -kRail, kRail);
+    if (clipped && !was_clipped) {
+      ++clips;
+      hidden_rad = 0.0;
+    }
+    if (clipped) hidden_rad += (mean - read) * kDt;
+    bridge.update(Vec3(read, 0.0, 0.0), kDt, clipped ? 1u : 0u, Quat::Identity(), Quat::Identity());
+    const double predicted_rad = bridge.predicted_missed_rad().x();
+    if (clips <= 3 && clipped) {
+      EXPECT_EQ(predicted_rad, 0.0) << "no peak learnt yet, clip " << clips;
+    }
+    if (clips > 4 && clipped && std::abs(hidden_rad) > 0.05) {
+      ++checked;
+      worst_relative = std::max(worst_relative, std::abs(predicted_rad - hidden_rad) / std::abs(hidden_rad));
+    }
+    was_clipped = clipped;
+  }
+  std::printf("%d clips, %d readings checked: worst relative error of the prediction %.3f\n", clips, checked, worst_relative);
+  EXPECT_GE(clips, 12);  // 12 s of a 0.5 Hz swing: a peak and a trough a period
+  EXPECT_GT(checked, 40);
+  EXPECT_LT(worst_relative, 0.15);
+}
+
+TEST(ClipBridgePrediction, SmallBesideTheBridgeForARateSittingAtTheRail) {
+  // A spin just above full scale: the rate sits at the rail and its noise leaves it now and then,
+  // closing clips the bridge takes for peaks (a reading or two long, or long ones between noisy
+  // slopes). The bridge lays those peaks into the state when they close, with errors of 0.04 rad
+  // per clip here (what the catch-up is for); the guess inside the clips, which touches only the
+  // published orientation, must stay far below that: measured 0.0050 rad RMS over the clipped
+  // readings, where the rotation the rail hides is 0.0027 rad (the guess is wrong here, and small).
+  // (The built-in tumbling at its rail, ARateThatSitsAtTheRailIsHeldByTheCatchUp, is the end to end
+  // check: there one long clip bridged as a peak of tiny curvature predicted several radians,
+  // until kMinPeaksToPredict, kCurvatureSpread and kMaxAreaFactor.)
+  ClipBridge bridge;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  constexpr double kDt = 0.01, kRail = 2.95;
+  double hidden_rad = 0.0, clip_hidden_rad = 0.0, sum_without = 0.0, sum_with = 0.0, sum_laid = 0.0;
+  int clipped_readings = 0, predicted_readings = 0, laid = 0;
+  bool was_clipped = false;
+  for (int k = 1; k <= 6000; ++k) {
+    const double rate = 2.98 + noise(rng);
+    const bool clipped = rate >= kRail;
+    if (clipped && !was_clipped) {
+      clip_hidden_rad = 0.0;
+      hidden_rad = 0.0;
+    }
+    if (clipped) hidden_rad += (rate - kRail) * kDt;
+    if (clipped) clip_hidden_rad = hidden_rad;
+    const double laid_rad =
+        bridge.update(Vec3(std::min(rate, kRail), 0.0, 0.0), kDt, clipped ? 1u : 0u, Quat::Identity(), Quat::Identity())
+            .missed_rad.x();
+    if (laid_rad != 0.0) {
+      sum_laid += (laid_rad - clip_hidden_rad) * (laid_rad - clip_hidden_rad);
+      ++laid;
+    }
+    if (clipped) {
+      const double predicted_rad = bridge.predicted_missed_rad().x();
+      sum_without += hidden_rad * hidden_rad;
+      sum_with += (hidden_rad - predicted_rad) * (hidden_rad - predicted_rad);
+      ++clipped_readings;
+      if (predicted_rad != 0.0) ++predicted_readings;
+    }
+    was_clipped = clipped;
+  }
+  const ClipAxisState& x = bridge.state().axes[0];
+  const double rms_without = std::sqrt(sum_without / clipped_readings), rms_with = std::sqrt(sum_with / clipped_readings);
+  std::printf("peaks bridged %d; %d of %d clipped readings predicted; hidden rotation RMS %.4f rad, left after the "
+              "guess %.4f rad; %d clips bridged, error of what the bridge laid RMS %.4f rad\n",
+              x.peaks, predicted_readings, clipped_readings, rms_without, rms_with, laid, std::sqrt(sum_laid / std::max(laid, 1)));
+  EXPECT_EQ(x.peaks, kCurvatureMemory);  // peaks were bridged: the test does not pass vacuously
+  ASSERT_GT(laid, 20);
+  EXPECT_LT(rms_with, 0.25 * std::sqrt(sum_laid / laid));
+  EXPECT_LT(rms_with, 0.01);
 }
 
 // The angle [rad] of the world-frame error a clip added: q_est = W q_true, and W does not change

@@ -281,6 +281,7 @@ void ReferenceLayeredFilter::update(const FilterStep& step) {
   }
 
   q_world_body_ = (q_heading_ * q6).normalized();
+  if (clipped_) q_world_body_ = (q_world_body_ * exp_exact(clip_bridge_.predicted_missed_rad())).normalized();
   if (params_.output_lead_s) q_world_body_ = (q_world_body_ * exp_exact(omega * *params_.output_lead_s)).normalized();
   if (catching_up_) {
     catch_up_left_s_ -= dt;

@@ -39,7 +39,27 @@ struct ClipAxisState {
   double entry_slope = 0.0;   // toward the rail [rad/s²], > 0 for a peak
   double t_enter = 0.0;       // where the entry line reaches the rail [s]
   double t_last_clipped = 0.0;
+  /// Curvature of the peaks bridged so far on this axis [rad/s³]: the mean of (m0 − m1) / T over
+  /// the last few (kCurvatureMemory); 0 until one has been. For the prediction inside a clip.
+  double peak_curvature = 0.0;
+  double peak_curvature2 = 0.0;  // the same mean of its square [rad²/s⁶]
+  double peak_area_rad = 0.0;    // the same mean of the bridged areas [rad]
+  int peaks = 0;  // bridged so far, up to kCurvatureMemory
 };
+
+/// Peaks the learnt curvature averages over (a running mean, then exponential over this many).
+inline constexpr int kCurvatureMemory = 8;
+/// The prediction inside a clip needs this many bridged peaks on the axis, whose curvatures agree
+/// within kCurvatureSpread (standard deviation over mean): a motion that peaks through the rail
+/// the same way swing after swing. A rate that sits at the rail (a spin just above full scale)
+/// closes clips where the noise happens to leave it, with curvatures that differ by orders of
+/// magnitude (the built-in tumbling at 2.95 rad/s: 0.12 to 290 rad/s³), and mostly gets none.
+inline constexpr int kMinPeaksToPredict = 3;
+inline constexpr double kCurvatureSpread = 1.0;
+/// …and a prediction is never more than this many times the mean area of those peaks: a peak like
+/// the ones before is no larger than they were, by much. Noise that leaves a rail the rate sits at
+/// closes clips of a reading or two, whose small areas keep the guess as small.
+inline constexpr double kMaxAreaFactor = 2.0;
 
 /// The inertial orientation (q_inertial_body) after one reading of an open clip, and its time.
 struct ClipStep {
@@ -78,6 +98,17 @@ class ClipBridge {
                           const Quat& q_after);
   /// Some axis is clipped or its clip is still to be closed.
   bool active() const;
+  /// While a clip is open, the rotation vector [rad, body] it has probably hidden so far: the
+  /// parabolic peak that leaves the rail with the entry slope m0 and has the curvature c of the
+  /// peaks this axis has shown (kCurvatureMemory): excess m0 τ − c τ²/2 for τ ≤ 2 m0 / c since the
+  /// entry crossing, then held, its area capped at kMaxAreaFactor times theirs. The motion's
+  /// curvature at its peaks is what carries over from one swing to the next (a swing of amplitude
+  /// A clipped at R peaks with curvature A w², nearly R w² for every clip of one motion, where the
+  /// clip's length goes as √(A − R) and does not). Zero where nothing has been learnt, the peaks
+  /// disagree (kMinPeaksToPredict, kCurvatureSpread) or the entry was no peak. The filter
+  /// publishes its orientation with this added; its state is not changed: the bridge replaces the
+  /// guess with the measured peak when the clip closes.
+  Vec3 predicted_missed_rad() const;
   void reset();
 
   const ClipBridgeState& state() const { return s_; }

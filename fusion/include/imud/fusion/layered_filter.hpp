@@ -59,8 +59,10 @@ inline constexpr double kMaxLatency_s = 0.05;
 /// own (heading_catch_up_tau_s): the catch-up lasts accel_tau_s (3 s), and at 1/3 of mag_tau_s
 /// (5 s) the heading would have corrected only 45 % of what the clip added by then, at 1 s 95 %.
 /// The field has no kinetic part to let in (the reason the tilt layer cannot go faster), only its
-/// noise, which a second's readings average down. Same trials, heading at 5 s → 1 s: 2.78° → 2.40°
-/// (9D; 6D is the tilt layer alone, unchanged at 1.68°), tumbling (clipped at 2.95 and 2.9 rad/s) 18.8° → 19.1° and 22.2° → 22.5°.
+/// noise, which a second's readings average down. Same trials, heading at 5 s → 1 s: 2.78° →
+/// 2.40° (9D; 6D is the tilt layer alone, unchanged at 1.68°), tumbling (clipped at 2.95 and
+/// 2.9 rad/s) 18.8° → 19.1° and 22.2° → 22.5°. (All before the guess inside open clips,
+/// ClipBridge::predicted_missed_rad, which takes the first case to 1.53° / 1.12°.)
 inline constexpr double kCatchUpTauFraction = 1.0 / 3.0;
 /// A magnetometer silent this long [s] counts as gone for the bias from the heading layer (its
 /// last reading no longer stands for the time since); any slower field still corrects heading.
