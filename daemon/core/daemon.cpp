@@ -3,6 +3,7 @@
 #include "device_runner.hpp"
 #include "http_server.hpp"
 #include "mqtt_publisher.hpp"
+#include "named_logs.hpp"
 #include "recorder.hpp"
 #include "report_sink.hpp"
 #include "server.hpp"
@@ -44,11 +45,6 @@ const char* signal_name(int sig) {
     case SIGPOLL: return "SIGPOLL";
     default: return "signal";
   }
-}
-
-std::shared_ptr<spdlog::logger> daemon_log() {
-  static auto l = spdlog::get("daemon") ? spdlog::get("daemon") : spdlog::default_logger();
-  return l;
 }
 
 // hid:auto stands for every HID device that some decoder claims, each a device of its own with the

@@ -1,7 +1,9 @@
 #include "server.hpp"
 
+#include "accept_errors.hpp"
 #include "client_session.hpp"
 #include "log_text.hpp"
+#include "named_logs.hpp"
 
 #include <boost/asio/post.hpp>
 #include <spdlog/spdlog.h>
@@ -10,21 +12,6 @@
 #include <stdexcept>
 
 namespace imud::daemon {
-
-namespace {
-std::shared_ptr<spdlog::logger> daemon_log() {
-  static auto l = spdlog::get("daemon") ? spdlog::get("daemon") : spdlog::default_logger();
-  return l;
-}
-
-// Out of descriptors, accepting again at once fails again at once: wait this long.
-constexpr auto kAcceptRetry = std::chrono::milliseconds(100);
-
-bool out_of_descriptors(const boost::system::error_code& ec) {
-  return ec == boost::system::errc::too_many_files_open || ec == boost::system::errc::too_many_files_open_in_system ||
-         ec == asio::error::no_buffer_space || ec == boost::system::errc::not_enough_memory;
-}
-}  // namespace
 
 Server::Server(asio::io_context& io, ServerOptions options, std::vector<DeviceInfo> devices)
     : io_(io), options_(std::move(options)), registry_(std::move(devices)) {

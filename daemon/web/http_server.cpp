@@ -1,6 +1,8 @@
 #include "http_server.hpp"
 
+#include "accept_errors.hpp"
 #include "http_session.hpp"
+#include "named_logs.hpp"
 #include "web_hub.hpp"
 
 #include <boost/asio.hpp>
@@ -19,14 +21,6 @@ using tcp = net::ip::tcp;
 namespace {
 
 constexpr auto kStatsInterval = std::chrono::seconds(1);
-// Out of descriptors, accepting again at once fails again at once: wait this long.
-constexpr auto kAcceptRetry = std::chrono::milliseconds(100);
-
-bool out_of_descriptors(const boost::system::error_code& ec) {
-  return ec == boost::system::errc::too_many_files_open || ec == boost::system::errc::too_many_files_open_in_system ||
-         ec == net::error::no_buffer_space || ec == boost::system::errc::not_enough_memory;
-}
-
 /// One short response into an empty send buffer: written at once or not at all, never waited for.
 void refuse(tcp::socket& socket, std::size_t max_connections) {
   const std::string text = "too many connections (at most " + std::to_string(max_connections) + ")\n";
@@ -37,11 +31,6 @@ void refuse(tcp::socket& socket, std::size_t max_connections) {
   socket.write_some(net::buffer(response), ec);
   socket.shutdown(tcp::socket::shutdown_both, ec);
   socket.close(ec);
-}
-
-std::shared_ptr<spdlog::logger> web_log() {
-  static auto l = spdlog::get("web") ? spdlog::get("web") : spdlog::default_logger();
-  return l;
 }
 
 }  // namespace

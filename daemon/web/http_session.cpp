@@ -2,6 +2,7 @@
 
 #include "http_files.hpp"
 #include "log_text.hpp"
+#include "named_logs.hpp"
 #include "web_hub.hpp"
 #include "web_session.hpp"
 
@@ -21,11 +22,6 @@ namespace {
 constexpr auto kRequestTimeout = std::chrono::seconds(30);
 constexpr std::uint32_t kHeaderLimit = 8 * 1024;
 constexpr const char* kServerName = "imud/" IMUD_VERSION_STRING;
-
-std::shared_ptr<spdlog::logger> web_log() {
-  static auto l = spdlog::get("web") ? spdlog::get("web") : spdlog::default_logger();
-  return l;
-}
 
 std::string peer_of(const boost::asio::ip::tcp::socket& socket) {
   beast::error_code ec;

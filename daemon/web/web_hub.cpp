@@ -2,19 +2,13 @@
 
 #include "http_session.hpp"
 #include "log_text.hpp"
+#include "named_logs.hpp"
 #include "web_session.hpp"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 namespace imud::daemon {
-
-namespace {
-std::shared_ptr<spdlog::logger> web_log() {
-  static auto l = spdlog::get("web") ? spdlog::get("web") : spdlog::default_logger();
-  return l;
-}
-}  // namespace
 
 WebHub::WebHub(std::vector<DeviceInfo> devices, std::size_t queue_limit, std::size_t max_sessions,
                ProtocolLimits limits)

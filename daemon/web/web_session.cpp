@@ -1,5 +1,6 @@
 #include "web_session.hpp"
 
+#include "named_logs.hpp"
 #include "web_hub.hpp"
 
 #include <spdlog/spdlog.h>
@@ -19,11 +20,6 @@ namespace {
 constexpr std::size_t kMaxIncomingMessage = 4096;
 // About 0.1 s of a 60 Hz page's reports for two devices: what the kernel holds is late as well.
 constexpr int kSendBufferBytes = 32 * 1024;
-
-std::shared_ptr<spdlog::logger> web_log() {
-  static auto l = spdlog::get("web") ? spdlog::get("web") : spdlog::default_logger();
-  return l;
-}
 
 }  // namespace
 

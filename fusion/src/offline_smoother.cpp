@@ -156,19 +156,10 @@ Vec3 log_small(const Quat& q) {
   return log_rotation_vector(q);
 }
 
-InputGuardParams guard_params(const TrackerConfig& c) {
-  InputGuardParams p;
-  p.gap_threshold_s = c.gap_threshold_s;
-  p.gyro_range_rad_s = c.gyro_range_rad_s;
-  p.accel_range_m_s2 = c.accel_range_m_s2;
-  p.mag_range_uT = c.mag_range_uT;
-  return p;
-}
-
 /// The positions of the samples the tracker will accept (its input guard, on remapped samples:
 /// the guard's rules do not depend on the axes). Both passes run over exactly these.
 std::vector<std::uint32_t> accepted_positions(std::span<const ImuSample> samples, const TrackerConfig& c) {
-  InputGuard guard(guard_params(c));
+  InputGuard guard(input_guard_params(c));
   TrackerCounters counters;
   std::vector<std::uint32_t> out;
   out.reserve(samples.size());

@@ -2,6 +2,8 @@
 
 #include "imud/fusion/imu_sample.hpp"
 
+#include "degrees.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -9,11 +11,10 @@
 namespace imud::fusion {
 
 namespace {
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 constexpr double kCap_deg = 180.0;
 
 double std_deg_of(double drift_rad, double var_rad2) {
-  const double deg = std::sqrt(drift_rad * drift_rad + var_rad2) * kDegPerRad;
+  const double deg = std::sqrt(drift_rad * drift_rad + var_rad2) * detail::kDegPerRad;
   return std::isfinite(deg) ? std::min(deg, kCap_deg) : kCap_deg;
 }
 

@@ -2,6 +2,8 @@
 
 #include "imud/fusion/euler.hpp"
 
+#include "degrees.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -10,7 +12,6 @@ namespace imud::fusion {
 namespace {
 
 const EulerSequence kZyx{{2, 1, 0}, EulerFrame::intrinsic};
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 double yaw_rad(const Quat& q) { return euler_from_quat(kZyx, q.normalized()).angles_rad[0]; }
 
@@ -25,14 +26,14 @@ std::optional<TareMode> parse_tare_mode(std::string_view text) {
 std::string_view tare_mode_name(TareMode mode) { return mode == TareMode::heading ? "heading" : "full"; }
 
 double heading_deg(const Quat& q_enu_body) {
-  double h = std::fmod(90.0 - yaw_rad(q_enu_body) * kDegPerRad, 360.0);
+  double h = std::fmod(90.0 - yaw_rad(q_enu_body) * detail::kDegPerRad, 360.0);
   if (h < 0.0) h += 360.0;
   if (h >= 360.0) h -= 360.0;
   return h;
 }
 
 OutputReference::OutputReference(std::optional<double> declination_deg) : declination_deg_(declination_deg) {
-  if (declination_deg_) q_declination_ = elementary_rotation(2, -*declination_deg_ / kDegPerRad);
+  if (declination_deg_) q_declination_ = elementary_rotation(2, -*declination_deg_ / detail::kDegPerRad);
 }
 
 void OutputReference::apply(Estimate& e) const {

@@ -43,8 +43,7 @@ std::unique_ptr<OrientationFilter> make_filter(const TrackerConfig& config) {
   return nullptr;
 }
 
-namespace {
-InputGuardParams guard_params(const TrackerConfig& c) {
+InputGuardParams input_guard_params(const TrackerConfig& c) {
   InputGuardParams p;  // the guard checks the gap threshold's range
   p.gap_threshold_s = c.gap_threshold_s;
   p.gyro_range_rad_s = c.gyro_range_rad_s;
@@ -52,12 +51,11 @@ InputGuardParams guard_params(const TrackerConfig& c) {
   p.mag_range_uT = c.mag_range_uT;
   return p;
 }
-}  // namespace
 
 Tracker::Tracker(const TrackerConfig& config)
     : config_(config),
       filter_(make_filter(config)),
-      guard_(guard_params(config)),
+      guard_(input_guard_params(config)),
       rest_(config.rest),
       bias_(config.gyro_bias),
       calibration_(config.calibration),

@@ -8,7 +8,7 @@ namespace imud::python {
 
 namespace {
 
-std::string shape_text(std::initializer_list<ssize> dims, bool leading_n) {
+std::string dims_text(std::initializer_list<ssize> dims, bool leading_n) {
   std::string text = "(";
   if (leading_n) text += dims.size() == 0 ? "N," : "N, ";
   std::size_t k = 0;
@@ -48,8 +48,8 @@ Items items(py::handle obj, std::initializer_list<ssize> item_shape, const char*
     for (const ssize d : item_shape) matches = matches && out.array.shape(k++) == d;
   }
   if (!matches)
-    throw py::value_error(std::string(name) + " must have shape " + shape_text(item_shape, false) + " or " +
-                          shape_text(item_shape, true) + ", not " + shape_text(out.array));
+    throw py::value_error(std::string(name) + " must have shape " + dims_text(item_shape, false) + " or " +
+                          dims_text(item_shape, true) + ", not " + shape_text(out.array));
   out.single = nd == rank;
   out.count = out.single ? 1 : out.array.shape(0);
   for (const ssize d : item_shape) out.width *= d;

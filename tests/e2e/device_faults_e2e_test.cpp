@@ -54,10 +54,10 @@ ImuSample good_sample(std::int64_t t_ns) {
 }
 
 /// A pty standing in for a USB serial IMU, at `link`.
-struct PtyDevice {
+struct PtyImu {
   drivers::PseudoTerminal pty;
   std::uint8_t seq = 0;
-  explicit PtyDevice(const std::string& link) { pty.create_link(link); }
+  explicit PtyImu(const std::string& link) { pty.create_link(link); }
   bool send(const ImuSample& s) { return pty.write(drivers::mavlink::encode_highres_imu(s, {seq++, 1, 1})); }
 };
 
@@ -76,7 +76,7 @@ long cpu_ticks(int pid) {
 
 TEST(DeviceFaultsE2e, BadValuesInValidFramesAreDroppedAndCountedNeverPublished) {
   ScratchDir link_dir("faults-link");
-  PtyDevice device(link_dir.file("imu"));  // plugged in before imud starts
+  PtyImu device(link_dir.file("imu"));  // plugged in before imud starts
   Running r = start_two_devices("faults", link_dir.file("imu"));
   ASSERT_NE(r.port, 0) << r.imud->log();
   Watcher w(r.port);
@@ -134,7 +134,7 @@ TEST(DeviceFaultsE2e, DeviceClockThatRestartsKeepsStreaming) {
   // port was reopened. Each is a restart of the device clock: every frame still gives an estimate,
   // the time line keeps increasing, and each jump is said once in the log and in the ATT flags.
   ScratchDir link_dir("restart-link");
-  PtyDevice device(link_dir.file("imu"));
+  PtyImu device(link_dir.file("imu"));
   Running r = start_two_devices("restart", link_dir.file("imu"));
   ASSERT_NE(r.port, 0) << r.imud->log();
   Watcher w(r.port);
@@ -176,7 +176,7 @@ TEST(DeviceFaultsE2e, DeviceClockThatRestartsKeepsStreaming) {
 
 TEST(DeviceFaultsE2e, GarbageFloodIsAbsorbedFramesInItAreStillDecoded) {
   ScratchDir link_dir("flood-link");
-  PtyDevice device(link_dir.file("imu"));
+  PtyImu device(link_dir.file("imu"));
   Running r = start_two_devices("flood", link_dir.file("imu"));
   ASSERT_NE(r.port, 0) << r.imud->log();
   Watcher w(r.port);
@@ -243,7 +243,7 @@ TEST(DeviceFaultsE2e, UnpluggedAndPluggedBackManyTimesEachIsAnnouncedTimeGoesOn)
   for (int cycle = 0; cycle < kCycles; ++cycle) {
     {
       // Plugged in: a device whose clock starts from zero at every power-up.
-      PtyDevice device(link_dir.file("imu"));
+      PtyImu device(link_dir.file("imu"));
       std::size_t before;
       {
         std::lock_guard lock(w.mutex);

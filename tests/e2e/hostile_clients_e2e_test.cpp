@@ -25,17 +25,6 @@ namespace {
 
 constexpr int kMaxClients = 24;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAddressSanitizer = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kAddressSanitizer = true;
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
 constexpr int kMaxBadRequests = 8;
 constexpr int kQueueLimitLines = 8192;
 
@@ -82,26 +71,6 @@ std::string first_line(int fd, std::chrono::milliseconds timeout) {
     text += c;
   }
   return text;
-}
-
-long count_of(const std::string& text, const std::string& what) {
-  long n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
-long resident_kib(int pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string key;
-  while (in >> key) {
-    if (key == "VmRSS:") {
-      long kib = 0;
-      in >> kib;
-      return kib;
-    }
-    in.ignore(1 << 16, '\n');
-  }
-  return -1;
 }
 
 TEST(HostileClientsE2e, EveryoneElseKeepsFullRateAndEachCaseIsCounted) {

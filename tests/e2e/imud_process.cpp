@@ -48,6 +48,26 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
+long count_of(const std::string& text, const std::string& what) {
+  long n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+long resident_kib(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmRSS:") {
+      long kib = 0;
+      in >> kib;
+      return kib;
+    }
+    in.ignore(1 << 16, '\n');
+  }
+  return -1;
+}
+
 std::vector<std::string> data_lines(const std::string& path) {
   std::vector<std::string> out;
   std::istringstream in(read_text(path));

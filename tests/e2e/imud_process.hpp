@@ -32,6 +32,24 @@ void write_text(const std::string& path, const std::string& text);
 std::string read_text(const std::string& path);
 /// Non-comment, non-empty lines.
 std::vector<std::string> data_lines(const std::string& path);
+/// How often `what` occurs in `text` (a log), overlapping occurrences included.
+long count_of(const std::string& text, const std::string& what);
+/// The resident set of process `pid` [KiB] (VmRSS in /proc/PID/status), -1 when unknown.
+long resident_kib(int pid);
+
+/// Built with AddressSanitizer (GCC's macro or clang's feature), whose quarantine keeps freed memory
+/// resident: the tests that bound the daemon's memory growth do not check it then.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kAddressSanitizer = true;
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
 
 class ImudProcess {
  public:

@@ -33,31 +33,6 @@ constexpr bool kUnderSanitizers = false;
 constexpr bool kUnderSanitizers = false;
 #endif
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAddressSanitizer = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kAddressSanitizer = true;
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
-
-long resident_kib(int pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string key;
-  while (in >> key) {
-    if (key == "VmRSS:") {
-      long kib = 0;
-      in >> kib;
-      return kib;
-    }
-    in.ignore(1 << 16, '\n');
-  }
-  return -1;
-}
 
 /// CPU seconds (user + system) the process has used so far, from /proc/PID/stat.
 double cpu_seconds(int pid) {
@@ -73,12 +48,6 @@ double cpu_seconds(int pid) {
     if (i == 15) stime = std::stol(f);
   }
   return static_cast<double>(utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
-}
-
-long count_of(const std::string& text, const std::string& what) {
-  long n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
 }
 
 /// The web server's port from "live display on http://HOST:PORT/".

@@ -33,7 +33,7 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 // The wobble with its torques tripled (swings of about ±60°: tests/fusion/online_mag_sim_test.cpp,
 // where the estimate is ready after 3.5 s), 100 Hz rows of an averaging sensor, and the distortion.
 std::string scenario_text() { return read_text((fs::path(IMUD_SOURCE_DIR) / "sim/scenarios/distorted_mag.toml").string()); }
-const Vec3 kHardIron_uT(32.0, -21.0, 14.0);
+const Vec3 kScenarioHardIron_uT(32.0, -21.0, 14.0);
 
 Mat3 true_soft_iron_scaled() {
   Mat3 g = Mat3::Identity();
@@ -67,10 +67,10 @@ class Truth {
 
 double angle_deg(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)) * kDeg; }
 
-struct ImudRun {
+struct MagStateRun {
   std::unique_ptr<ImudProcess> imud;
   std::unique_ptr<Client> client;
-  ImudRun(const ScratchDir& dir, const std::string& tag, std::vector<std::string> extra) {
+  MagStateRun(const ScratchDir& dir, const std::string& tag, std::vector<std::string> extra) {
     std::vector<std::string> args{"--listen", "127.0.0.1:0", "--config", dir.file("imud.toml")};
     args.insert(args.end(), extra.begin(), extra.end());
     imud = std::make_unique<ImudProcess>(args, dir.file(tag + ".log"));
@@ -98,7 +98,7 @@ struct FirstEstimates {
   int count = 0;
 };
 
-FirstEstimates first_estimates(ImudRun& run, int n) {
+FirstEstimates first_estimates(MagStateRun& run, int n) {
   Truth truth(scenario_text());
   FirstEstimates f;
   while (f.count < n) {
@@ -146,7 +146,7 @@ TEST(OnlineMagStateE2e, LearntCalibrationIsSavedAndAppliedFromTheFirstSampleAfte
 
   // 1. Learn: run until 40 s of simulated time, well past ready; a clean stop writes the file.
   {
-    ImudRun run(dir, "learn", {"--state-dir", state});
+    MagStateRun run(dir, "learn", {"--state-dir", state});
     json a;
     double ready_at_s = -1;
     for (int i = 0; i < 40000; ++i) {
@@ -168,7 +168,7 @@ TEST(OnlineMagStateE2e, LearntCalibrationIsSavedAndAppliedFromTheFirstSampleAfte
   const Vec3 h_saved = vec(m["hard_iron_uT"]);
   Mat3 s_saved;
   for (int r = 0; r < 3; ++r) s_saved.row(r) = vec(m["soft_iron"][static_cast<std::size_t>(r)]).transpose();
-  const double h_error = (h_saved - kHardIron_uT).norm();
+  const double h_error = (h_saved - kScenarioHardIron_uT).norm();
   const double s_error = (s_saved - true_soft_iron_scaled()).norm() / true_soft_iron_scaled().norm();
   std::printf("saved h [%.3f, %.3f, %.3f] uT (truth [32, -21, 14]): error %.3f uT; S error %.2f %%\n", h_saved.x(),
               h_saved.y(), h_saved.z(), h_error, 100 * s_error);
@@ -183,7 +183,7 @@ TEST(OnlineMagStateE2e, LearntCalibrationIsSavedAndAppliedFromTheFirstSampleAfte
   // published field points where the true one does, and the orientation is right from the start.
   FirstEstimates restored;
   {
-    ImudRun run(dir, "restored", {"--state-dir", state});
+    MagStateRun run(dir, "restored", {"--state-dir", state});
     restored = first_estimates(run, 50);
     const std::string log = run.imud->log();
     EXPECT_NE(log.find("state restored from " + file.string()), std::string::npos) << log;
@@ -198,7 +198,7 @@ TEST(OnlineMagStateE2e, LearntCalibrationIsSavedAndAppliedFromTheFirstSampleAfte
   FirstEstimates fresh;
   {
     ScratchDir empty("online_mag_state_empty");
-    ImudRun run(dir, "fresh", {"--state-dir", empty.file("state")});
+    MagStateRun run(dir, "fresh", {"--state-dir", empty.file("state")});
     fresh = first_estimates(run, 50);
     run.stop();
   }
@@ -228,7 +228,7 @@ TEST(OnlineMagStateE2e, LearntCalibrationIsSavedAndAppliedFromTheFirstSampleAfte
   broken["mag_calibration"]["covariance"] = json::array({json::array({1.0})});
   write_text(file.string(), broken.dump(2));
   {
-    ImudRun run(dir, "mismatched", {"--state-dir", state});
+    MagStateRun run(dir, "mismatched", {"--state-dir", state});
     const json a = run.client->next_of("ATT");
     ASSERT_TRUE(a.is_object());
     EXPECT_EQ(a.value("imud_mag_calibration", ""), "learning") << a.dump();

@@ -112,12 +112,6 @@ class PtyDevice {
   std::thread thread_;
 };
 
-std::size_t count_of(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
 json devices_of(Client& c) {
   c.send("?DEVICES;");
   return c.next_of("DEVICES");

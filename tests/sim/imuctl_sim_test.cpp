@@ -20,7 +20,7 @@ namespace {
 
 const std::string kImuctl = std::string(IMUD_BINARY_DIR) + "/daemon/imuctl";
 
-const char* const kQuiz = R"([body]
+const char* const kQuizToml = R"([body]
 mass = 1.0
 inertia = [0.4, 0.4, 0.4]
 position = [0.0, 0.0, 0.0]
@@ -75,7 +75,7 @@ std::string write_file(const std::string& name, const std::string& text) {
 }
 
 TEST(ImuctlSim, QuizScenarioWritesTheHandDerivedAnswer) {
-  const std::string scenario = write_file("imud_quiz.toml", kQuiz);
+  const std::string scenario = write_file("imud_quiz.toml", kQuizToml);
   const std::string tum = testing::TempDir() + "imud_quiz.tum";
   const std::string csv = testing::TempDir() + "imud_quiz.csv";
   const ImuctlRun r = run_imuctl("sim " + scenario + " --truth " + tum + " --imu " + csv);

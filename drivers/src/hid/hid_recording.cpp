@@ -1,4 +1,5 @@
 #include "imud/drivers/hid/hid_recording.hpp"
+#include "steady_now.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -100,11 +101,6 @@ class PlaybackDevice final : public HidDevice {
   std::chrono::steady_clock::time_point next_due_;
   std::optional<std::int64_t> last_receive_ns_;
 };
-
-std::int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 // Forwards everything; the feature reports read, the output reports written and every input report
 // read (also those a decoder reads while it starts a device: command replies) go into the recording

@@ -1,6 +1,7 @@
 #include "imud/drivers/hid/hid_source.hpp"
 
 #include "imud/drivers/hid/hidapi_device.hpp"
+#include "steady_now.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -15,11 +16,6 @@ namespace {
 std::shared_ptr<spdlog::logger> hid_log() {
   static auto l = spdlog::get("hid") ? spdlog::get("hid") : spdlog::default_logger();
   return l;
-}
-
-std::int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
 }
 
 std::string known_decoders() {

@@ -30,8 +30,9 @@ namespace {
 namespace nin = nintendo;
 using namespace std::chrono_literals;
 
-// Looked up at each use (a line at most every 10 s), so a logger "hid" registered later is used.
-std::shared_ptr<spdlog::logger> hid_log() {
+// Looked up at each use (a line at most every 10 s), so a logger "hid" registered later is used
+// (hid_source.cpp's hid_log() keeps the first it finds).
+std::shared_ptr<spdlog::logger> hid_log_now() {
   auto l = spdlog::get("hid");
   return l ? l : spdlog::default_logger();
 }
@@ -138,7 +139,7 @@ class NintendoDecoder final : public ReportDecoder {
     (simple ? simple_reports_ : other_reports_)++;
     if (!budget_.allow()) return;
     const auto left_out = budget_.take_suppressed();
-    hid_log()->warn(
+    hid_log_now()->warn(
         "Nintendo {}: report {} ({} bytes: {}) not decoded: {}; {} simple-mode and {} other reports so far{}",
         nin::to_string(model_), report.empty() ? "(empty)" : hex_id(report[0]), report.size(), hex(report),
         simple ? "simple HID mode 0x3F carries buttons only, no IMU data (the controller did not take input "

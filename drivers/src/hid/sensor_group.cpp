@@ -2,6 +2,7 @@
 
 #include "hid/hid_sensor.hpp"
 #include "imud/drivers/hid/report_descriptor.hpp"
+#include "steady_now.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -45,11 +46,6 @@ std::string what_it_is(const sensor::SensorQuantities& q) {
                                   std::pair{q.mag, "compass"}})
     if (has) s += (s.empty() ? "" : " + ") + std::string(name);
   return s;
-}
-
-std::int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
 }
 
 class SensorGroupDevice final : public HidDevice {

@@ -1,6 +1,7 @@
 #include "imud/drivers/serial/serial_source.hpp"
 
 #include "serial/skipped_fields.hpp"
+#include "steady_now.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -10,15 +11,6 @@
 #include <thread>
 
 namespace imud::drivers {
-
-namespace {
-
-std::int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-}  // namespace
 
 SerialSourceOptions parse_serial_options(const DeviceUri& uri) {
   SerialSourceOptions o;

@@ -14,7 +14,6 @@ namespace imud::drivers::vectornav {
 
 namespace {
 
-constexpr double kUtPerGauss = 100.0;  // 1 G = 100 µT (UM001 gives the field in gauss)
 constexpr std::uint8_t kGroupExtension = 0x80;
 
 /// The bits of group `g`'s word that have a known size (never bit 15, the extension to fields 16–30).

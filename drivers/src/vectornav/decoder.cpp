@@ -14,7 +14,6 @@ namespace imud::drivers::vectornav {
 
 namespace {
 
-constexpr double kUtPerGauss = 100.0;  // 1 G = 100 µT (the manual gives the field in gauss)
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 std::optional<unsigned> hex(std::string_view s) {

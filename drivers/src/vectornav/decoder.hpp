@@ -25,6 +25,8 @@
 namespace imud::drivers::vectornav {
 
 inline constexpr std::size_t kMaxLine = 256;
+/// The field arrives in gauss, ASCII and binary alike (UM001): 1 G = 100 µT.
+inline constexpr double kUtPerGauss = 100.0;
 
 struct Message {
   std::string_view header;  // "VNYMR", "VNIMU" or "binary"

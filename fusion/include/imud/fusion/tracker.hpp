@@ -93,6 +93,9 @@ std::optional<std::string> set_latency(TrackerConfig& config, double latency_s);
 /// for the configuration file and the command line: the error to report, or nullopt when it was set.
 std::optional<std::string> set_gap_threshold(TrackerConfig& config, double gap_threshold_s);
 
+/// The input rules' part of the configuration: what the tracker and the offline smoother guard with.
+InputGuardParams input_guard_params(const TrackerConfig& config);
+
 class Tracker {
  public:
   /// Throws std::invalid_argument for an unknown filter name, a gap threshold out of range or a bad
