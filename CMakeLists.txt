@@ -13,6 +13,7 @@ option(IMUD_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(IMUD_FUZZ "Build the fuzz harnesses as libFuzzer binaries (clang); otherwise they replay their corpora" OFF)
 
 include(cmake/warnings.cmake)
+include(cmake/unity.cmake)
 
 # Every dependency comes from the system (Debian packages); nothing is downloaded.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

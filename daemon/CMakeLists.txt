@@ -39,6 +39,7 @@ target_link_libraries(imud_daemon_core
   PUBLIC imud_filter_settings imud::drivers imud::fusion imud::formats nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus)
 imud_target_defaults(imud_daemon_core)
+imud_unity_build(imud_daemon_core 4)
 imud_glue_code(imud_daemon_core)
 # One Asio for every event loop: Boost.Asio (header-only, Debian libboost-dev), which the web
 # server's Boost.Beast is built on; the TCP server's header shows it, so it is public. The page is

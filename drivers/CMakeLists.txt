@@ -89,4 +89,8 @@ target_include_directories(imud_drivers_internals INTERFACE src)
 target_link_libraries(imud_drivers_internals INTERFACE imud_drivers)
 target_link_libraries(imud_drivers PUBLIC imud::fusion imud::sim imud::formats PRIVATE spdlog::spdlog PkgConfig::libserialport PkgConfig::hidapi)
 imud_target_defaults(imud_drivers)
+imud_unity_build(imud_drivers 12)
+# The kernel's termios2 (<asm/termbits.h>, for any baud rate) and glibc's <termios.h> define the
+# same structures: tty_baud.cpp, the one file with the former, is compiled on its own.
+set_source_files_properties(src/serial/tty_baud.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 imud_glue_code(imud_drivers)

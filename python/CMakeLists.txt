@@ -30,6 +30,7 @@ set_target_properties(imud_python PROPERTIES OUTPUT_NAME _imud
   LIBRARY_OUTPUT_DIRECTORY ${IMUD_PYTHON_PACKAGE_DIR})
 target_link_libraries(imud_python PRIVATE imud_filter_settings imud::sim imud::formats imud::fusion)
 imud_target_defaults(imud_python)
+imud_unity_build(imud_python 6)
 # Every file of the module includes pybind11 and Eigen: parse them once (measured on fuse.cpp: 9.1 s
 # of CPU alone, 7.3 s with the header precompiled, which costs 9.2 s once for the eleven files).
 target_precompile_headers(imud_python PRIVATE <pybind11/pybind11.h> <pybind11/numpy.h> <pybind11/stl.h>

@@ -7,6 +7,7 @@ imud_add_test_suite(imud_calib_tests
   allan_deviation_test.cpp
 )
 target_link_libraries(imud_calib_tests PRIVATE imud::calib imud::fusion)
+imud_unity_build(imud_calib_tests 8)
 
 imud_add_test_suite(imud_calib_broad_tests
   distorted_broad_test.cpp

@@ -1,4 +1,4 @@
-imud_add_test_suite(imud_daemon_tests
+imud_add_test_suite(imud_daemon_tests GLUE_CODE
   gpsd_protocol_test.cpp
   report_test.cpp
   config_test.cpp
@@ -15,4 +15,4 @@ imud_add_test_suite(imud_daemon_tests
   device_runner_test.cpp
 )
 target_link_libraries(imud_daemon_tests PRIVATE imud_daemon_core)
-imud_glue_code(imud_daemon_tests)
+imud_unity_build(imud_daemon_tests 8)

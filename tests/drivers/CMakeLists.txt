@@ -1,8 +1,8 @@
-imud_add_test_suite(imud_drivers_tests
+imud_add_test_suite(imud_drivers_tests GLUE_CODE
   device_uri_test.cpp
   replay_source_test.cpp
   open_source_test.cpp
   raw_capture_test.cpp
 )
 target_link_libraries(imud_drivers_tests PRIVATE imud::drivers imud::formats)
-imud_glue_code(imud_drivers_tests)
+imud_unity_build(imud_drivers_tests 8)

@@ -1,5 +1,5 @@
 # End-to-end: start the real imud binary and talk to it over TCP.
-imud_add_test_suite(imud_e2e_tests
+imud_add_test_suite(imud_e2e_tests GLUE_CODE
   imud_process.cpp
   watcher.cpp
   protocol_e2e_test.cpp
@@ -24,4 +24,4 @@ imud_add_test_suite(imud_e2e_tests
 # The line client (real POSIX sockets) is imuctl's (imud_tcp_client); the daemon itself is the binary.
 target_link_libraries(imud_e2e_tests PRIVATE imud_daemon_core imud_tcp_client imud::formats imud::sim)
 add_dependencies(imud_e2e_tests imud imuctl)
-imud_glue_code(imud_e2e_tests)
+imud_unity_build(imud_e2e_tests 7)

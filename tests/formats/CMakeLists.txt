@@ -5,3 +5,4 @@ imud_add_test_suite(imud_formats_tests
   time_ranges_test.cpp
 )
 target_link_libraries(imud_formats_tests PRIVATE imud::formats)
+imud_unity_build(imud_formats_tests 8)

@@ -6,3 +6,4 @@ imud_add_test_suite(imud_fusion_data_tests
   ${PROJECT_SOURCE_DIR}/tests/fusion/layered_reference.cpp
 )
 target_link_libraries(imud_fusion_data_tests PRIVATE imud::fusion imud::formats imud::sim)
+imud_unity_build(imud_fusion_data_tests 8)

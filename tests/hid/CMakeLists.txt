@@ -1,4 +1,4 @@
-imud_add_test_suite(imud_hid_tests
+imud_add_test_suite(imud_hid_tests GLUE_CODE
   report_descriptor_test.cpp
   hid_sensor_test.cpp
   sony_test.cpp
@@ -12,6 +12,9 @@ imud_add_test_suite(imud_hid_tests
 )
 # spdlog: the Nintendo test reads the warnings the decoder logs, through the same registry.
 target_link_libraries(imud_hid_tests PRIVATE imud::drivers_internals nlohmann_json::nlohmann_json spdlog::spdlog)
+imud_unity_build(imud_hid_tests 8)
+# drain, kDeg, kG, put_i16.
+imud_unity_skip(hid_source_test.cpp nintendo_test.cpp sensor_group_test.cpp sony_real_calibration_test.cpp)
 
 # imuctl hid describe on a recording's descriptor and on a broken one (the error names the byte).
 add_test(NAME imuctl_hid_describe_recording
@@ -22,4 +25,3 @@ add_test(NAME imuctl_hid_describe_broken
   COMMAND imuctl hid describe ${PROJECT_SOURCE_DIR}/tests/data/hid/broken_descriptor.hex)
 set_tests_properties(imuctl_hid_describe_broken PROPERTIES
   PASS_REGULAR_EXPRESSION "report descriptor byte 6: item 0x26 needs 2 data bytes")
-imud_glue_code(imud_hid_tests)

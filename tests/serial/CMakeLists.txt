@@ -1,4 +1,4 @@
-imud_add_test_suite(imud_serial_tests
+imud_add_test_suite(imud_serial_tests GLUE_CODE
   framer_table_test.cpp
   witmotion_test.cpp
   mavlink_test.cpp
@@ -17,4 +17,6 @@ imud_add_test_suite(imud_serial_tests
   tty_baud_test.cpp
 )
 target_link_libraries(imud_serial_tests PRIVATE imud::drivers_internals)
-imud_glue_code(imud_serial_tests)
+imud_unity_build(imud_serial_tests 8)
+# decode_all, kDeg, kG, packet, rotation_distance.
+imud_unity_skip(bno08x_rvc_test.cpp real_captures_test.cpp xsens_test.cpp vectornav_binary_test.cpp witmotion_test.cpp)

@@ -10,3 +10,4 @@ imud_add_test_suite(imud_sim_tests
 target_link_libraries(imud_sim_tests PRIVATE imud::sim imud::formats imud::drivers GTest::gmock)
 # The end-to-end test runs the real imuctl binary.
 add_dependencies(imud_sim_tests imuctl)
+imud_unity_build(imud_sim_tests 8)

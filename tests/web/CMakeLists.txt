@@ -1,6 +1,7 @@
 # The web server's pure parts: which files it serves, its configuration.
-imud_add_test_suite(imud_web_tests http_files_test.cpp http_config_test.cpp)
+imud_add_test_suite(imud_web_tests GLUE_CODE http_files_test.cpp http_config_test.cpp)
 target_link_libraries(imud_web_tests PRIVATE imud_daemon_core)
+imud_unity_build(imud_web_tests 8)
 
 # The live display, tested in a real browser: Debian's headless Chromium driven by playwright-core
 # (node_modules, installed by scripts/deps.sh with npm ci) against the real imud on the simulator.
@@ -23,7 +24,6 @@ add_test(NAME web_mag_coverage_e2e
 set_tests_properties(web_page_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 set_tests_properties(web_http_e2e PROPERTIES TIMEOUT 120)
 set_tests_properties(web_mag_coverage_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
-imud_glue_code(imud_web_tests)
 
 # The page's copy of the batch calibration's sphere coverage, compared on the same vectors.
 add_executable(imud_sphere_coverage_tool sphere_coverage_tool.cpp)
