@@ -21,9 +21,11 @@ imud_add_test_suite(imud_fusion_tests
 )
 target_link_libraries(imud_fusion_tests PRIVATE imud::fusion)
 imud_unity_build(imud_fusion_tests 8)
-# pi (twice), kPi, about, kDeg (in degrees per radian here, radians per degree in metrics_test), kStep.
+# pi (twice), kPi (also a local of butterworth_lowpass.hpp's, which clang's -Wshadow sees shadow
+# integrators_test's), about, kDeg (in degrees per radian here, radians per degree in metrics_test),
+# kStep.
 imud_unity_skip(euler_test.cpp swing_twist_test.cpp mounting_test.cpp layered_filter_test.cpp orientation_uncertainty_test.cpp
-  saturation_held_test.cpp)
+  saturation_held_test.cpp integrators_test.cpp)
 
 # Filter tests driven by the simulator (rigid body + simulated IMU).
 imud_add_test_suite(imud_fusion_sim_tests
