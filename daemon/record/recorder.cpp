@@ -1,5 +1,7 @@
 #include "recorder.hpp"
 
+#include "named_logs.hpp"
+
 #include "imud/drivers/hid/hid_recording.hpp"
 #include "imud/drivers/raw_capture.hpp"
 
@@ -14,13 +16,6 @@
 namespace imud::daemon {
 
 namespace fs = std::filesystem;
-
-namespace {
-std::shared_ptr<spdlog::logger> record_log() {
-  static auto l = spdlog::get("daemon") ? spdlog::get("daemon") : spdlog::default_logger();
-  return l;
-}
-}  // namespace
 
 std::string recording_dir_name(const std::string& device_path) {
   std::string out;
@@ -93,7 +88,7 @@ void DeviceRecorder::flush() {
 
 void DeviceRecorder::fail(const std::string& what) {
   const int error = errno;
-  record_log()->error("record: {}: {}: {}; recording of this device stopped (what was written before is kept), "
+  daemon_log()->error("record: {}: {}: {}; recording of this device stopped (what was written before is kept), "
                       "it goes on streaming",
                       directory_, what, error != 0 ? std::strerror(error) : "unknown error");
   // Closing flushes once more; that may fail the same way and is not reported twice.
@@ -153,7 +148,7 @@ void Recorder::push(Entry entry) {
     if (queue_.size() >= queue_limit_) {
       ++dropped_;
       if (drop_log_.allow())
-        record_log()->warn("record: the disk is too slow, queue of {} full: {} batches or raw chunks not recorded so "
+        daemon_log()->warn("record: the disk is too slow, queue of {} full: {} batches or raw chunks not recorded so "
                            "far{}",
                            queue_limit_, dropped_, drop_log_.not_logged());
       return;
@@ -222,7 +217,7 @@ void Recorder::stop() {
   }
   for (const auto& d : devices_) d->close();
   if (dropped_ > 0)
-    record_log()->warn("record: {} batches or raw chunks were not recorded (the disk was too slow)", dropped_);
+    daemon_log()->warn("record: {} batches or raw chunks were not recorded (the disk was too slow)", dropped_);
 }
 
 std::uint64_t Recorder::dropped() const {

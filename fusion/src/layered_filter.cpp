@@ -186,7 +186,7 @@ void LayeredFilter::update_coefficients(double dt_s) {
   if (catching_up_) {
     if (dt_s != coeffs_.catch_up_dt_s) {
       coeffs_.catch_up_dt_s = dt_s;
-      coeffs_.catch_up = butterworth_coefficients(kCatchUpTauFraction * params_.accel_tau_s, dt_s);
+      coeffs_.catch_up = butterworth_coefficients(tilt_catch_up_tau_s(params_), dt_s);
     }
     return;
   }
@@ -216,7 +216,7 @@ std::optional<Eigen::Vector2d> LayeredFilter::correct_tilt(const Vec3& accel, do
   if (dt_s != coeffs_.uncertainty_tilt_dt_s) {
     coeffs_.uncertainty_tilt_dt_s = dt_s;
     coeffs_.uncertainty_tilt_alpha = -std::expm1(-dt_s / params_.accel_tau_s);
-    coeffs_.uncertainty_catch_up_alpha = -std::expm1(-dt_s / (kCatchUpTauFraction * params_.accel_tau_s));
+    coeffs_.uncertainty_catch_up_alpha = -std::expm1(-dt_s / tilt_catch_up_tau_s(params_));
     coeffs_.uncertainty_tilt_residual_alpha = -std::expm1(-dt_s / kResidualTau_s);
   }
   // The reading's angle from the low-passed vertical, squared: |(a − lp) × lp|² / |lp|⁴ (a cross
@@ -361,9 +361,8 @@ void LayeredFilter::update(const FilterStep& step) {
   uncertainty_.propagate(dt);
   // A clip: the rotation the rail hid is bridged when the clip closes (clip_bridge.hpp), along the
   // path the body took through it, and the layers then catch up on what the bridge did not get
-  // right (start_catch_up). The readings during
-  // the clip keep correcting: holding them back until the bridge is laid was far worse on the
-  // simulator's truth.
+  // right (start_catch_up). The readings during the clip keep correcting: holding them back until
+  // the bridge is laid was far worse on the simulator's truth.
   if (!step.gyro_held) {
     const bool was_clipped = clip_bridge_.active();
     const ClipBridgeUpdate bridged =

@@ -233,6 +233,9 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
   // Field readings a pass leaves out: those the other pass's detector called disturbed (second round).
   std::vector<std::uint8_t> skip_forward(n, 0), skip_backward(n, 0);
   Tracker tracker(config);
+  // For the backward pass (below): readings shifted by one sample, time mirrored.
+  const bool shift = config.filter == "layered" && config.layered.rates_are_interval_means;
+  const std::int64_t mirror_ns = n ? samples[accepted.front()].timestamp_ns + samples[accepted.back()].timestamp_ns : 0;
   // Round 0: both passes with every field reading. A detector trips only once the field has left
   // its tolerance, so the readings on the way into a disturbance correct the heading of the pass
   // that meets them first; the other pass, coming out of the disturbance there, still holds the
@@ -285,8 +288,6 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
     // matters in 6D). An interval-mean reading belongs to the interval that ends at it; in reverse,
     // the interval that ends at sample k is the one that ends at k + 1 going forward, so sample k
     // carries k + 1's readings.
-    const bool shift = config.filter == "layered" && config.layered.rates_are_interval_means;
-    const std::int64_t mirror_ns = samples[accepted.front()].timestamp_ns + samples[accepted.back()].timestamp_ns;
     {
       TrackerConfig backward_config = config;
       backward_config.initial_q_world_body = forward.back().q_world_body;
@@ -318,7 +319,6 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
                        static_cast<float>(variance.heading().value())};
       }
     }
-
   }
 
   // The combination, forward in time, with the forward pass's variance.

@@ -23,16 +23,8 @@
 namespace imud::e2e {
 namespace {
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kUnderSanitizers = true;
-#else
-constexpr bool kUnderSanitizers = false;
-#endif
-#else
-constexpr bool kUnderSanitizers = false;
-#endif
-
+// The sanitizer build turns UBSan on together with AddressSanitizer (scripts/test).
+constexpr bool kUnderSanitizers = kAddressSanitizer;
 
 /// CPU seconds (user + system) the process has used so far, from /proc/PID/stat.
 double cpu_seconds(int pid) {

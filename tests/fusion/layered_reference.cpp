@@ -86,7 +86,7 @@ std::optional<Eigen::Vector2d> ReferenceLayeredFilter::correct_tilt(const Vec3& 
   // per interval). A zero interval (the first row, a row after a gap) keeps the last positive one's,
   // which is what the fast filter's cache holds then.
   if (dt_s > 0.0) last_accel_dt_s_ = dt_s;
-  const double tau_s = catching_up_ ? kCatchUpTauFraction * params_.accel_tau_s : params_.accel_tau_s;
+  const double tau_s = catching_up_ ? tilt_catch_up_tau_s(params_) : params_.accel_tau_s;
   const ButterworthCoefficients k =
       last_accel_dt_s_ > 0.0 ? butterworth_coefficients(tau_s, last_accel_dt_s_) : ButterworthCoefficients{};
   const Vec3& lp = accel_lp_.update(q_inertial_body_ * accel, dt_s, params_.accel_tau_s, k);

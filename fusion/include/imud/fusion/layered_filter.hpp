@@ -133,10 +133,14 @@ struct LayeredParams {
   IntegratorKind integrator = IntegratorKind::coning;
 };
 
-/// Time constant of the heading correction while catching up after a clip [s]: the tilt layer's
-/// (kCatchUpTauFraction · accel_tau_s, 1 s by default), or the steady one if that is shorter.
+/// Time constant of the tilt low-pass while catching up after a clip [s]: kCatchUpTauFraction of
+/// accel_tau_s (1 s by default).
+inline double tilt_catch_up_tau_s(const LayeredParams& p) { return kCatchUpTauFraction * p.accel_tau_s; }
+/// …and of the heading correction: the tilt layer's, or kCatchUpTauFraction of mag_tau_s if that is
+/// shorter.
 inline double heading_catch_up_tau_s(const LayeredParams& p) {
-  return kCatchUpTauFraction * (p.accel_tau_s < p.mag_tau_s ? p.accel_tau_s : p.mag_tau_s);
+  const double own_s = kCatchUpTauFraction * p.mag_tau_s;
+  return own_s < tilt_catch_up_tau_s(p) ? own_s : tilt_catch_up_tau_s(p);
 }
 
 /// What the layers corrected since the last bias update (one bias window).
