@@ -97,6 +97,25 @@ const panelText = (page) => page.evaluate(() => ({
   dataCovered: document.getElementById("mag-panel").dataset.covered,
 }));
 
+const panelWithItsSummary = (page, device) => page.evaluate((d) => new Promise((resolve, reject) => {
+  const started = performance.now();
+  const tick = () => {
+    const s = imudPage.magCoverage.summary(d);
+    const root = document.getElementById("mag-panel");
+    if (root.dataset.readings === String(s.readings)) {
+      resolve({ s, t: { device: document.getElementById("mag-device").value,
+                        covered: document.getElementById("mag-covered").textContent,
+                        missing: document.getElementById("mag-missing").textContent,
+                        dataCovered: root.dataset.covered } });
+    } else if (performance.now() - started > 5000) {
+      reject(new Error(`the panel never caught up: ${root.dataset.readings} readings drawn, ${s.readings} arrived`));
+    } else {
+      requestAnimationFrame(tick);
+    }
+  };
+  requestAnimationFrame(tick);
+}), device);
+
 /// imuctl calibrate mag on a recorded imu.csv: the cells it reports, from its coverage line (a fit)
 /// or its error (no ellipsoid fits a single turn, or too little coverage).
 function imuctlCoverage(csv) {
@@ -192,9 +211,10 @@ async function main() {
       await page.selectOption("#mag-device", d);
       await waitFor(`the panel on ${k}`, async () => (await panelText(page)).device === d &&
         (await page.evaluate(() => document.getElementById("mag-panel").dataset.device)) === d, 3000, 50);
-      await sleep(200);
-      const s = await summary(page, d);
-      const t = await panelText(page);
+      // The panel redraws at most every few hundred ms while readings keep arriving, so its text is
+      // compared with the summary of the same readings: read both in an animation frame after one
+      // where the panel has drawn everything that has arrived (no message can land within a frame).
+      const { s, t } = await panelWithItsSummary(page, d);
       assert.equal(t.covered, `${s.cellsCovered} of 26 directions (${s.percent} %)`, `${k}: covered text`);
       const missingText = s.missing.length <= 12 ? s.missing.join(", ")
                         : `${s.missing.slice(0, 12).join(", ")} and ${s.missing.length - 12} more`;
