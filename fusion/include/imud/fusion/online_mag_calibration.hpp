@@ -113,8 +113,11 @@ struct OnlineMagParams {
   /// 0.01 (0.6 µT in an hour) and 1e-5.
   double hard_iron_walk_uT_per_sqrt_s = 0.01;
   double soft_iron_walk_per_sqrt_s = 1e-5;
-  /// Ready when h's largest standard deviation is below this [µT]; default 1 (a 1 µT error on a
-  /// 50 µT field turns the heading by at most 1.1°).
+  /// Ready when h's largest standard deviation is below this [µT]; default 1. The heading sees the
+  /// field's horizontal part, so a 1 µT error turns it by up to atan(1 µT / B_horizontal): 1.1° where
+  /// that is 50 µT, 3.6° at BROAD's 15.8 µT (dip 69°). Stricter is not better: on distorted BROAD at
+  /// 0.5 or 0.3 µT, trials 11, 25 and 27 (tapping, vibration, a slow translation: little rotation)
+  /// were never ready, and the others moved by −0.6° to +0.15° (9D total after the first minute).
   double ready_hard_iron_sigma_uT = 1.0;
   /// …and S's largest below this (with soft_iron); default 0.02.
   double ready_soft_iron_sigma = 0.02;
