@@ -1,5 +1,6 @@
 // ns per sample of the whole offline pass (fusion/offline_smoother.hpp: both tracker passes and the
-// combination) over a recording of a minute at 1 kHz, against the online tracker on the same data.
+// combination) over a recording of a minute and of an hour at 1 kHz, against the online tracker on
+// the same minute.
 #include "imud/fusion/offline_smoother.hpp"
 #include "imud/fusion/rotation.hpp"
 #include "imud/fusion/tracker.hpp"
@@ -14,9 +15,9 @@ using namespace imud::fusion;
 
 // A smooth rotation sampled at 1 kHz for 60 s, with the ideal accelerometer and magnetometer it
 // implies, and a still first second (a rest, as most recordings start).
-std::vector<ImuSample> make_recording() {
+std::vector<ImuSample> make_recording(std::size_t minutes) {
   constexpr double kDt = 0.001;
-  std::vector<ImuSample> samples(60'000);
+  std::vector<ImuSample> samples(minutes * 60'000);
   Quat q = Quat::Identity();
   const Vec3 m_world(0.0, 20.0, -40.0);
   for (std::size_t k = 0; k < samples.size(); ++k) {
@@ -33,7 +34,7 @@ std::vector<ImuSample> make_recording() {
 }
 
 void BM_Offline(benchmark::State& state) {
-  const auto samples = make_recording();
+  const auto samples = make_recording(static_cast<std::size_t>(state.range(0)));
   OfflineParams params;
   for (auto _ : state) {
     std::size_t n = 0;
@@ -47,7 +48,7 @@ void BM_Offline(benchmark::State& state) {
 }
 
 void BM_OnlineTracker(benchmark::State& state) {
-  const auto samples = make_recording();
+  const auto samples = make_recording(1);
   for (auto _ : state) {
     Tracker tracker(TrackerConfig{});
     for (const ImuSample& s : samples) {
@@ -60,5 +61,7 @@ void BM_OnlineTracker(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Offline)->Unit(benchmark::kMillisecond);
+// Minutes of recording: the hour is the length (1 GB of samples and results; one iteration).
+BENCHMARK(BM_Offline)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Offline)->Arg(60)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OnlineTracker)->Unit(benchmark::kMillisecond);

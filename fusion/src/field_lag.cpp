@@ -3,6 +3,7 @@
 #include "imud/fusion/input_guard.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -27,16 +28,27 @@ double estimate_field_lag_rows(std::span<const ImuSample> samples, std::span<con
   const std::ptrdiff_t margin = h + max_lag_rows + 1;
   if (n < 2 * margin + 1) return 0;
 
-  // angle[j]: ∫ω dt over rows 1 … j (a row's gyro reading is the mean over the interval that ends
-  // at it); gaps[j]: the steps up to row j longer than gap_ns.
-  std::vector<Vec3> angle(rows.size(), Vec3::Zero());
-  std::vector<std::uint32_t> gaps(rows.size(), 0);
-  for (std::ptrdiff_t j = 1; j < n; ++j) {
-    const std::int64_t dt_ns = row(j).timestamp_ns - row(j - 1).timestamp_ns;
-    const bool gap = dt_ns <= 0 || dt_ns > gap_ns;
-    angle[j] = angle[j - 1] + row(j).gyro_rad_s * (gap ? 0.0 : 1e-9 * static_cast<double>(dt_ns));
-    gaps[j] = gaps[j - 1] + (gap ? 1u : 0u);
-  }
+  // angle(j): ∫ω dt over rows 1 … j (a row's gyro reading is the mean over the interval that ends
+  // at it); gaps(j): the steps up to row j longer than gap_ns. A window at row k reads them from
+  // k − margin to k + margin only, so they are kept for the last 2 margin + 2 rows (a ring), worked
+  // out as the windows move on: an hour at 1 kHz would otherwise hold 100 MB of them. The ring's
+  // length is a power of two, so a slot is a mask, not a division.
+  const std::size_t ring = std::bit_ceil(static_cast<std::size_t>(2 * margin + 2));
+  std::vector<Vec3> angle_ring(ring, Vec3::Zero());
+  std::vector<std::uint32_t> gaps_ring(ring, 0);
+  std::ptrdiff_t worked_out = 0;  // angle and gaps are known up to this row
+  const auto slot = [mask = ring - 1](std::ptrdiff_t j) { return static_cast<std::size_t>(j) & mask; };
+  const auto work_out_to = [&](std::ptrdiff_t last) {
+    for (; worked_out < last; ++worked_out) {
+      const std::ptrdiff_t j = worked_out + 1;
+      const std::int64_t dt_ns = row(j).timestamp_ns - row(j - 1).timestamp_ns;
+      const bool gap = dt_ns <= 0 || dt_ns > gap_ns;
+      angle_ring[slot(j)] = angle_ring[slot(j - 1)] + row(j).gyro_rad_s * (gap ? 0.0 : 1e-9 * static_cast<double>(dt_ns));
+      gaps_ring[slot(j)] = gaps_ring[slot(j - 1)] + (gap ? 1u : 0u);
+    }
+  };
+  const auto angle = [&](std::ptrdiff_t j) -> const Vec3& { return angle_ring[slot(j)]; };
+  const auto gaps = [&](std::ptrdiff_t j) { return gaps_ring[slot(j)]; };
   const int shifts = 2 * max_lag_rows + 1;
   // Per shift, the sum and the sum of squares over the windows of its residual's difference from
   // lag 0's: a shift wins only where it is better than no shift beyond doubt.
@@ -45,21 +57,24 @@ double estimate_field_lag_rows(std::span<const ImuSample> samples, std::span<con
   std::vector<double> r(static_cast<std::size_t>(shifts), 0.0);
   std::size_t used = 0;
   std::size_t qualified = 0;
+  const std::size_t window_stride =
+      std::max(kFieldLagStride, static_cast<std::size_t>(n - 2 * margin) / kFieldLagMaxWindows);
   for (std::ptrdiff_t k = margin; k + margin < n; ++k) {
+    work_out_to(k + margin);
     const ImuSample& before = row(k - h);
     const ImuSample& here = row(k);
     const ImuSample& after = row(k + h);
     if (!before.mag_uT || !here.mag_uT || !after.mag_uT) continue;
-    if (gaps[k + margin] != gaps[k - margin]) continue;
-    // One window in kFieldLagStride of those that qualify: thousands are enough, and the search
+    if (gaps(k + margin) != gaps(k - margin)) continue;
+    // One window in window_stride of those that qualify: thousands are enough, and the search
     // stays a small part of the smoother's cost.
-    if (qualified++ % kFieldLagStride != 0) continue;
+    if (qualified++ % window_stride != 0) continue;
     const Vec3 change = *after.mag_uT - *before.mag_uT;
     for (int s = 0; s < shifts; ++s) {
       const int lag = s - max_lag_rows;
       // Readings are means over their row's interval, so they stand for its middle: the field
       // turned from the middle of row k − h to the middle of row k + h (shifted by the lag).
-      const Vec3 turn = 0.5 * (angle[k + h - lag] + angle[k + h - lag - 1] - angle[k - h - lag] - angle[k - h - lag - 1]);
+      const Vec3 turn = 0.5 * (angle(k + h - lag) + angle(k + h - lag - 1) - angle(k - h - lag) - angle(k - h - lag - 1));
       r[static_cast<std::size_t>(s)] = (change + turn.cross(*here.mag_uT)).squaredNorm();
     }
     // A reading that is not finite (the tracker drops or ignores it) would poison every sum.

@@ -82,25 +82,24 @@ bool InputGuard::held(const Eigen::Vector3d& reading, std::int64_t timestamp_ns,
   return repeats(reading, timestamp_ns, previous) && previous.repeat_fraction >= kSlowSensorRepeatFraction;
 }
 
+InputGuard::Admission InputGuard::admission(const ImuSample& s, std::optional<std::int64_t> last_timestamp_ns) {
+  if (!s.gyro_rad_s.allFinite()) return Admission::kNonfiniteGyro;
+  if (implausible(s.gyro_rad_s, kImplausibleGyroRadS)) return Admission::kImplausibleGyro;
+  if (last_timestamp_ns && s.timestamp_ns == *last_timestamp_ns) return Admission::kDuplicateTime;
+  if (last_timestamp_ns && s.timestamp_ns < *last_timestamp_ns) return Admission::kBackwardTime;
+  return Admission::kAccepted;
+}
+
 GuardVerdict InputGuard::check(const ImuSample& s, TrackerCounters& counters) {
   GuardVerdict v;
-  if (!s.gyro_rad_s.allFinite()) {
-    ++counters.dropped_nonfinite_gyro;
-    return v;
-  }
-  if (implausible(s.gyro_rad_s, kImplausibleGyroRadS)) {
-    ++counters.dropped_implausible_gyro;
-    return v;
+  switch (admission(s, last_timestamp_ns_)) {
+    case Admission::kAccepted: break;
+    case Admission::kNonfiniteGyro: ++counters.dropped_nonfinite_gyro; return v;
+    case Admission::kImplausibleGyro: ++counters.dropped_implausible_gyro; return v;
+    case Admission::kDuplicateTime: ++counters.dropped_duplicate_time; return v;
+    case Admission::kBackwardTime: ++counters.dropped_backward_time; return v;
   }
   if (last_timestamp_ns_) {
-    if (s.timestamp_ns == *last_timestamp_ns_) {
-      ++counters.dropped_duplicate_time;
-      return v;
-    }
-    if (s.timestamp_ns < *last_timestamp_ns_) {
-      ++counters.dropped_backward_time;
-      return v;
-    }
     std::int64_t step_ns = 0;
     if (__builtin_sub_overflow(s.timestamp_ns, *last_timestamp_ns_, &step_ns)) step_ns = kInt64Max;
     if (step_ns > gap_threshold_ns()) {

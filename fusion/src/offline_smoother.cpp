@@ -131,17 +131,33 @@ class PassVariance {
   LayerVariance heading_;
 };
 
+// What the passes keep per accepted sample, as compactly as the combination allows: an hour at
+// 1 kHz is 3.6 million of each, and every page of them costs a fault on first touch (64 + 24 bytes
+// instead of 88 + 40: an hour's smoothing went from 1007 to 874 ns a sample, bench/offline_bench.cpp). The orientations the combination
+// differences are kept in double for the forward pass; the backward pass's in float (6e-8 of a
+// unit quaternion, 1e-5°), the rate and bias (outputs only) in float.
+
+/// A unit quaternion as four unaligned numbers (Eigen's own would pad the points to 16 bytes).
+template <typename T>
+struct PackedQuat {
+  T w, x, y, z;
+  static PackedQuat of(const Quat& q) {
+    return {static_cast<T>(q.w()), static_cast<T>(q.x()), static_cast<T>(q.y()), static_cast<T>(q.z())};
+  }
+  Quat unpacked() const { return Quat(static_cast<double>(w), static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)); }
+};
+
 /// What the forward pass keeps per accepted sample (the estimate, its readings left in the samples).
 struct ForwardPoint {
-  Quat q_world_body;
-  Vec3 omega_body_rad_s;
-  Vec3 gyro_bias_rad_s;
+  PackedQuat<double> q_world_body;
+  Eigen::Vector3f omega_body_rad_s;
+  Eigen::Vector3f gyro_bias_rad_s;
   std::uint32_t status;
 };
 
 /// What the backward pass keeps per accepted sample.
 struct BackwardPoint {
-  Quat q_world_body;
+  PackedQuat<float> q_world_body;
   float tilt_variance;
   float heading_variance;
 };
@@ -156,15 +172,17 @@ Vec3 log_small(const Quat& q) {
   return log_rotation_vector(q);
 }
 
-/// The positions of the samples the tracker will accept (its input guard, on remapped samples:
-/// the guard's rules do not depend on the axes). Both passes run over exactly these.
-std::vector<std::uint32_t> accepted_positions(std::span<const ImuSample> samples, const TrackerConfig& c) {
-  InputGuard guard(input_guard_params(c));
-  TrackerCounters counters;
+/// The positions of the samples the tracker will accept (its input guard's admission rule, which
+/// only the gyro and the time enter: the same on remapped samples). Both passes run over exactly these.
+std::vector<std::uint32_t> accepted_positions(std::span<const ImuSample> samples) {
   std::vector<std::uint32_t> out;
   out.reserve(samples.size());
-  for (std::size_t k = 0; k < samples.size(); ++k)
-    if (guard.check(samples[k], counters).accepted) out.push_back(static_cast<std::uint32_t>(k));
+  std::optional<std::int64_t> last_ns;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (InputGuard::admission(samples[k], last_ns) != InputGuard::Admission::kAccepted) continue;
+    out.push_back(static_cast<std::uint32_t>(k));
+    last_ns = samples[k].timestamp_ns;
+  }
   return out;
 }
 
@@ -202,7 +220,7 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
   config.layered.output_lead_s.reset();  // applied once, to the combination
   config.initial_q_world_body.reset();
 
-  const std::vector<std::uint32_t> accepted = accepted_positions(samples, config);
+  const std::vector<std::uint32_t> accepted = accepted_positions(samples);
   const std::size_t n = accepted.size();
   // Every field reading moves to the row it was measured at (field_lag.hpp): row j carries the
   // reading lag rows later, between rows interpolated linearly (the nearer one where only one of
@@ -226,6 +244,7 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
   const bool moves_field = lag != 0.0;
 
   std::vector<ForwardPoint> forward(n);
+  Estimate forward_end;  // the forward pass's last estimate
   std::vector<std::uint8_t> forward_flags(n, 0);
   std::vector<std::uint8_t> backward_flags(n, 0);
   std::vector<bool> matched(n, false);
@@ -276,7 +295,9 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
         }
         if (!e) continue;
         if (!foreseen) continue;  // not foreseen: left out (never expected)
-        forward[j] = {e->q_world_body, e->omega_body_rad_s, e->gyro_bias_rad_s, e->status};
+        forward[j] = {PackedQuat<double>::of(e->q_world_body), e->omega_body_rad_s.cast<float>(),
+                      e->gyro_bias_rad_s.cast<float>(), e->status};
+        if (j + 1 == n) forward_end = *e;  // the backward pass starts here, in full precision
         forward_flags[j] = start_up.mark(pass_flags(*e, last_mag_ns));
         matched[j] = true;
       }
@@ -290,8 +311,8 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
     // carries k + 1's readings.
     {
       TrackerConfig backward_config = config;
-      backward_config.initial_q_world_body = forward.back().q_world_body;
-      backward_config.gyro_bias.initial_rad_s = -forward.back().gyro_bias_rad_s;
+      backward_config.initial_q_world_body = forward_end.q_world_body;
+      backward_config.gyro_bias.initial_rad_s = -forward_end.gyro_bias_rad_s;
       backward_config.layered.mag.initial_reference = field_reference(tracker);
       Tracker reverse(backward_config);
       PassVariance variance(taus, params.initial_variance);
@@ -309,13 +330,13 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
         r.mag_uT = skip_backward[from_j] ? std::nullopt : field_of(from_j);
         const auto e = reverse.update(r);
         if (!e) {
-          backward[j] = {Quat::Identity(), INFINITY, INFINITY};  // this sample trusts the forward pass
+          backward[j] = {PackedQuat<float>::of(Quat::Identity()), INFINITY, INFINITY};  // this sample trusts the forward pass
           continue;
         }
         backward_flags[j] = start_up.mark(pass_flags(*e, last_mag_ns));
         variance.step(backward_flags[j], forward_flags[j], previous_ns ? seconds_between(*previous_ns, e->timestamp_ns) : 0.0);
         previous_ns = e->timestamp_ns;
-        backward[j] = {e->q_world_body, static_cast<float>(variance.tilt().value()),
+        backward[j] = {PackedQuat<float>::of(e->q_world_body), static_cast<float>(variance.tilt().value()),
                        static_cast<float>(variance.heading().value())};
       }
     }
@@ -331,9 +352,10 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
     variance.step(forward_flags[j], backward_flags[j], j > 0 ? seconds_between(samples[accepted[j - 1]].timestamp_ns, s.timestamp_ns) : 0.0);
     Estimate e;
     e.timestamp_ns = s.timestamp_ns;
-    e.q_world_body = f.q_world_body;
-    e.omega_body_rad_s = f.omega_body_rad_s;
-    e.gyro_bias_rad_s = f.gyro_bias_rad_s;
+    const Quat q_forward = f.q_world_body.unpacked();
+    e.q_world_body = q_forward;
+    e.omega_body_rad_s = f.omega_body_rad_s.cast<double>();
+    e.gyro_bias_rad_s = f.gyro_bias_rad_s.cast<double>();
     e.status = f.status;
     if (forward_flags[j] & kHasAccel) e.accel_m_s2 = body_from_sensor.apply(*s.accel_m_s2);
     if (forward_flags[j] & kHasMag) e.mag_uT = body_from_sensor.apply(*field_of(j));
@@ -343,11 +365,11 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
       const double pf_heading = variance.heading().value();
       const double w_tilt = pf_tilt / (pf_tilt + b.tilt_variance);
       const double w_heading = pf_heading / (pf_heading + b.heading_variance);
-      Quat d = b.q_world_body * f.q_world_body.conjugate();
+      Quat d = b.q_world_body.unpacked() * q_forward.conjugate();
       if (d.w() < 0.0) d.coeffs() = -d.coeffs();
       const Vec3 v = log_small(d);
       e.q_world_body =
-          (exp_rotation_vector_fast(Vec3(w_tilt * v.x(), w_tilt * v.y(), w_heading * v.z())) * f.q_world_body)
+          (exp_rotation_vector_fast(Vec3(w_tilt * v.x(), w_tilt * v.y(), w_heading * v.z())) * q_forward)
               .normalized();
     }
     if (lead_s) e.q_world_body = (e.q_world_body * exp_rotation_vector_fast(e.omega_body_rad_s * *lead_s)).normalized();

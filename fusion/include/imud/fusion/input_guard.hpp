@@ -131,6 +131,13 @@ struct GuardVerdict {
 
 class InputGuard {
  public:
+  /// Whether a sample is taken at all, and if not why: only the gyro and the time decide (a bad
+  /// accelerometer or magnetometer reading is left out of a sample that is still taken).
+  enum class Admission { kAccepted, kNonfiniteGyro, kImplausibleGyro, kDuplicateTime, kBackwardTime };
+  /// The rule check() applies, after the sample last accepted at `last_timestamp_ns` (none: the
+  /// first); the offline smoother asks it of a whole recording before its passes.
+  static Admission admission(const ImuSample& sample, std::optional<std::int64_t> last_timestamp_ns);
+
   /// Throws std::invalid_argument for a gap_threshold_s outside its range.
   explicit InputGuard(const InputGuardParams& params = {});
   /// Judges a sample (already remapped) and updates the counters.

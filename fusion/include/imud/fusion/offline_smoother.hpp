@@ -32,7 +32,8 @@
 // rode the disturbance on its gyro is not. Kinetic accelerations, the low-passes' lag and
 // the bias's slow drift come out of the two passes with opposite signs and cancel in the mean.
 //
-// Memory: both passes' results, about 130 bytes per accepted sample, beside the caller's samples.
+// Memory: both passes' results, about 100 bytes per accepted sample, beside the caller's samples
+// (an hour at 1 kHz: 350 MB, and the caller's samples 520 MB).
 // Time: the lag measure, two tracker passes (four when step 2b runs) and one log and exp per
 // sample, linear in the recording's length.
 
