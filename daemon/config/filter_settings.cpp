@@ -58,7 +58,7 @@ const std::array kLayered{
               [](L& p) -> double& { return p.mag_tau_s; }),
     number<L>("rest_gyro_tau_s", "s", "low-pass of the gyro whose value is the bias measured at rest", kTau_s,
               [](L& p) -> double& { return p.rest_gyro_tau_s; }),
-    number<L>("heading_period_s", "s", "the heading layer runs once per this period (0: every reading)", kPeriod_s,
+    number<L>("heading_period_s", "s", "the heading layer runs once per this period, on the mean field since its last run (0: every reading)", kPeriod_s,
               [](L& p) -> double& { return p.heading_period_s; }),
     number<L>("bias_window_s", "s", "the bias filter steps once per window of this length (0: every sample)",
               kPeriod_s, [](L& p) -> double& { return p.bias_window_s; }),

@@ -39,6 +39,8 @@ void LayeredFilter::initialize(const Quat& q_world_body) {
   bias_world_lp_.reset();
   has_gyro_lp_ = false;
   heading_elapsed_s_ = 0.0;
+  field6_sum_uT_.setZero();
+  field6_readings_ = 0;
   heading_started_ = false;
   last_heading_steady_ = false;
   inv_accel_lp_norm_ = 0.0;
@@ -69,6 +71,8 @@ void LayeredFilter::restart_after_gap() {
 
 void LayeredFilter::field_calibration_changed() {
   mag_detector_.reset();
+  field6_sum_uT_.setZero();  // read under the old calibration
+  field6_readings_ = 0;
   mag_init_gain_ = 1.0;
   last_heading_steady_ = false;
 }
@@ -128,6 +132,8 @@ LayeredState LayeredFilter::state() const {
   s.accel_elapsed_s = accel_elapsed_s_;
   s.mag_elapsed_s = mag_elapsed_s_;
   s.heading_elapsed_s = heading_elapsed_s_;
+  s.field6_sum_uT = field6_sum_uT_;
+  s.field6_readings = field6_readings_;
   s.heading_started = heading_started_;
   s.last_heading_steady = last_heading_steady_;
   s.mag_init_gain = mag_init_gain_;
@@ -165,6 +171,8 @@ void LayeredFilter::set_state(const LayeredState& s) {
   accel_elapsed_s_ = s.accel_elapsed_s;
   mag_elapsed_s_ = s.mag_elapsed_s;
   heading_elapsed_s_ = s.heading_elapsed_s;
+  field6_sum_uT_ = s.field6_sum_uT;
+  field6_readings_ = s.field6_readings;
   heading_started_ = s.heading_started;
   last_heading_steady_ = s.last_heading_steady;
   mag_init_gain_ = s.mag_init_gain;
@@ -244,8 +252,7 @@ std::optional<Eigen::Vector2d> LayeredFilter::correct_tilt(const Vec3& accel, do
   return Eigen::Vector2d(up.y(), -up.x());
 }
 
-std::optional<double> LayeredFilter::correct_heading(const Vec3& mag, const Quat& q6, double dt_s) {
-  const Vec3 m6 = q6 * mag;
+std::optional<double> LayeredFilter::correct_heading(const Vec3& m6, double dt_s) {
   const double n2 = m6.squaredNorm();
   if (!(n2 > 0.0)) return std::nullopt;
   // The field in the full world frame: q_heading is (cos δ/2, 0, 0, sin δ/2).
@@ -417,11 +424,14 @@ void LayeredFilter::update(const FilterStep& step) {
     status_ |= kStatusAccelRejected;
   }
   const Quat q6 = q_tilt_ * q_inertial_body_;
-  // The heading layer runs once per heading_period_s (its time constant is seconds; the field
-  // readings in between are not needed), with the gain of the time since its last run. That time
-  // counts every gyro step, with or without a reading, so a magnetometer slower than the gyro (one
-  // sample in five) corrects with the gain of all the time its reading stands for: τ = mag_tau_s
-  // in seconds at any field rate.
+  // The heading layer runs once per heading_period_s (its time constant is seconds), with the gain
+  // of the time since its last run. That time counts every gyro step, with or without a reading,
+  // so a magnetometer slower than the gyro (one sample in five) corrects with the gain of all the
+  // time its reading stands for: τ = mag_tau_s in seconds at any field rate. The field it corrects
+  // with is the mean of the readings since its last run, in the 6D world frame (where the field
+  // stands still while the body turns): one reading in twenty at 1 kHz carried that rate's noise
+  // into the disturbance detector, which on the simulated wobble at 1 kHz never found the field
+  // undisturbed (heading 5.8° RMSE against 0.64° at 100 Hz).
   heading_elapsed_s_ += dt;
   std::optional<double> heading_rad;
   bool heading_steady = false;
@@ -429,6 +439,8 @@ void LayeredFilter::update(const FilterStep& step) {
     // Between readings the layer is as steady as its last correction, until the field is silent.
     heading_steady = last_heading_steady_ && heading_elapsed_s_ < kMagSilence_s;
   } else {
+    field6_sum_uT_ += q6 * (to_midpoint ? at_midpoint(*mag_in, mag_span_s) : *mag_in);
+    ++field6_readings_;
     if (heading_elapsed_s_ >= params_.heading_period_s || !heading_started_) {
       const double dt_heading = heading_elapsed_s_;
       heading_elapsed_s_ = 0.0;
@@ -437,7 +449,10 @@ void LayeredFilter::update(const FilterStep& step) {
         coeffs_.heading_dt_s = dt_heading;
         coeffs_.mag_gain = -std::expm1(-dt_heading / params_.mag_tau_s);
       }
-      heading_rad = correct_heading(to_midpoint ? at_midpoint(*mag_in, mag_span_s) : *mag_in, q6, dt_heading);
+      const Vec3 field6_uT = field6_sum_uT_ / static_cast<double>(field6_readings_);
+      field6_sum_uT_.setZero();
+      field6_readings_ = 0;
+      heading_rad = correct_heading(field6_uT, dt_heading);
       last_heading_steady_ = heading_rad.has_value();
     } else if (mag_detector_.disturbed()) {
       status_ |= kStatusMagDisturbed;

@@ -126,6 +126,8 @@ void fields(V& v, fusion::LayeredState& s) {
   v("accel_elapsed_s", s.accel_elapsed_s);
   v("mag_elapsed_s", s.mag_elapsed_s);
   v("heading_elapsed_s", s.heading_elapsed_s);
+  v("field6_sum_uT", s.field6_sum_uT);
+  v("field6_readings", s.field6_readings);
   v("heading_started", s.heading_started);
   v("last_heading_steady", s.last_heading_steady);
   v("mag_init_gain", s.mag_init_gain);

@@ -78,7 +78,7 @@ fusion::SensorCalibration as_stage(const MagCalibration& c) {
 }
 
 // Measured (g++ 12, RelWithDebInfo), degrees; the bounds below are these plus 10 % and 0.1°. The
-// mean is 2.86° against the undistorted 2.03°: not within 10 %. Trial 30's stationary magnet bends
+// mean is 2.89° against the undistorted 2.03°: not within 10 %. Trial 30's stationary magnet bends
 // the field across the workspace and the estimate takes 2.2 µT of that in (9.2° against 2.7°); 11,
 // 25 and 27 turn little or slowly, and the estimate is ready only after 37–42 s there.
 struct Expected {
@@ -87,19 +87,19 @@ struct Expected {
   double h_error_uT;  // against the added h
 };
 constexpr Expected kExpected[] = {
-    {"02_undisturbed_slow_rotation_B", 1.393, 0.351},
-    {"07_undisturbed_fast_rotation_B", 1.248, 2.154},
-    {"09_undisturbed_fast_rotation_with_breaks_B", 1.345, 0.725},
-    {"11_undisturbed_slow_translation_B", 2.999, 7.661},
-    {"16_undisturbed_fast_translation_B", 0.782, 5.875},
-    {"25_disturbed_tapping_B", 3.059, 3.848},
+    {"02_undisturbed_slow_rotation_B", 1.400, 0.351},
+    {"07_undisturbed_fast_rotation_B", 1.477, 3.566},
+    {"09_undisturbed_fast_rotation_with_breaks_B", 1.398, 0.692},
+    {"11_undisturbed_slow_translation_B", 3.045, 7.661},
+    {"16_undisturbed_fast_translation_B", 0.720, 5.875},
+    {"25_disturbed_tapping_B", 3.024, 3.848},
     {"27_disturbed_phone_vibration_B", 4.103, 2.712},
-    {"30_disturbed_stationary_magnet_C", 9.160, 2.176},
+    {"30_disturbed_stationary_magnet_C", 9.207, 2.176},
     // A magnet attached to the device for its first minute of movement: learnt as a hard iron
     // (which it is while attached), relearnt once it is taken off.
-    {"33_disturbed_attached_magnet_2cm", 1.676, 1.023},
+    {"33_disturbed_attached_magnet_2cm", 1.662, 1.023},
 };
-constexpr double kMeanOnline_deg = 2.863;
+constexpr double kMeanOnline_deg = 2.893;
 
 TEST(OnlineMagBroad, FromNoCalibration) {
   const KnownDistortion d(kSeed);

@@ -42,6 +42,8 @@ void ReferenceLayeredFilter::initialize(const Quat& q_world_body) {
   accel_elapsed_s_ = 0.0;
   mag_elapsed_s_ = 0.0;
   heading_elapsed_s_ = 0.0;
+  field6_sum_uT_.setZero();
+  field6_readings_ = 0;
   heading_started_ = false;
   last_heading_steady_ = false;
   mag_init_gain_ = 1.0;
@@ -106,8 +108,7 @@ std::optional<Eigen::Vector2d> ReferenceLayeredFilter::correct_tilt(const Vec3& 
   return Eigen::Vector2d(rotvec_rad.x(), rotvec_rad.y());
 }
 
-std::optional<double> ReferenceLayeredFilter::correct_heading(const Vec3& mag, const Quat& q6, double dt_s) {
-  const Vec3 m6 = q6 * mag;
+std::optional<double> ReferenceLayeredFilter::correct_heading(const Vec3& m6, double dt_s) {
   const double norm_uT = m6.norm();
   if (!(norm_uT > 0.0)) return std::nullopt;
   // Obvious form: the field turned into the world by q_heading as a general rotation (the fast
@@ -253,11 +254,17 @@ void ReferenceLayeredFilter::update(const FilterStep& step) {
   if (!step.mag_uT) {
     heading_steady = last_heading_steady_ && heading_elapsed_s_ < kMagSilence_s;
   } else {
+    // The mean field since the last correction, in the 6D world frame.
+    field6_sum_uT_ += q6 * at_midpoint(*step.mag_uT, mag_span_s);
+    ++field6_readings_;
     if (heading_elapsed_s_ >= params_.heading_period_s || !heading_started_) {
       const double dt_heading = heading_elapsed_s_;
       heading_elapsed_s_ = 0.0;
       heading_started_ = true;
-      heading_rad = correct_heading(at_midpoint(*step.mag_uT, mag_span_s), q6, dt_heading);
+      const Vec3 field6_uT = field6_sum_uT_ / static_cast<double>(field6_readings_);
+      field6_sum_uT_.setZero();
+      field6_readings_ = 0;
+      heading_rad = correct_heading(field6_uT, dt_heading);
       last_heading_steady_ = heading_rad.has_value();
     } else if (mag_detector_.disturbed()) {
       status_ |= kStatusMagDisturbed;

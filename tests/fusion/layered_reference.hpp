@@ -47,7 +47,7 @@ class ReferenceLayeredFilter final : public OrientationFilter {
  private:
   void propagate(const Vec3& omega_rad_s, double dt_s, bool held);
   std::optional<Eigen::Vector2d> correct_tilt(const Vec3& accel_m_s2, double dt_s);
-  std::optional<double> correct_heading(const Vec3& mag_uT, const Quat& q_world6_body, double dt_s);
+  std::optional<double> correct_heading(const Vec3& field6_uT, double dt_s);
   void update_bias(const Mat3& r_world6_body);
 
   LayeredParams params_;
@@ -74,6 +74,8 @@ class ReferenceLayeredFilter final : public OrientationFilter {
 
   double mag_elapsed_s_ = 0.0;
   double heading_elapsed_s_ = 0.0;
+  Vec3 field6_sum_uT_ = Vec3::Zero();
+  int field6_readings_ = 0;
   double last_heading_dt_s_ = 0.0;  // the last positive heading interval
   bool heading_started_ = false;
   bool last_heading_steady_ = false;

@@ -240,10 +240,15 @@ TEST(OfflineSmoother, MagnetBroughtAndTakenAwayIsADisturbanceForBothPasses) {
   const auto forward = euler_rms_deg(magnet, online(magnet, params.tracker), 10.0);
   std::printf("magnet, heading RMS: smoothed %.3f° (without the magnet %.3f°), forward %.3f°\n", with[0], without[0],
               forward[0]);
-  // At the time of writing 0.203° against 0.199° without the magnet and 0.427° forward; with each
-  // pass keeping the readings only the other called disturbed, 0.480° against 0.257°.
-  EXPECT_LT(with[0], forward[0]);
-  EXPECT_LT(with[0], without[0] + 0.1);
+  // At the time of writing 0.362° against 0.169° without the magnet and 0.563° forward. The rest
+  // is the ramp in: each detector trips once the field is 10 % off, and the readings before bend
+  // its pass's heading. (With the heading layer reading one field sample per 20 ms, as it did
+  // before it averaged them, the numbers were 0.203° / 0.199° / 0.427°, and 0.360° / 0.170° /
+  // 0.553° with it reading every sample: the noisier input had tripped the detectors earlier on the
+  // ramp, by chance.) With each pass keeping the readings only the other called disturbed, 0.480°
+  // against 0.257° then.
+  EXPECT_LT(with[0], forward[0] - 0.1);
+  EXPECT_LT(with[0], without[0] + 0.25);
 }
 
 TEST(OfflineSmoother, EmptyAndDroppedSamples) {

@@ -148,15 +148,15 @@ struct LayeredExpectation {
 };
 
 constexpr LayeredExpectation kLayered[] = {
-    {"02_undisturbed_slow_rotation_B", 1.340, 1.284, 0.383, 0.383, 1.38},
-    {"07_undisturbed_fast_rotation_B", 1.533, 1.161, 1.001, 1.001, 1.75},
-    {"09_undisturbed_fast_rotation_with_breaks_B", 1.322, 0.992, 0.874, 0.874, 1.49},
-    {"11_undisturbed_slow_translation_B", 0.874, 0.792, 0.369, 0.370, 0.90},
-    {"16_undisturbed_fast_translation_B", 0.725, 0.508, 0.517, 0.517, 0.74},
-    {"25_disturbed_tapping_B", 1.709, 1.663, 0.390, 0.390, 1.62},
-    {"27_disturbed_phone_vibration_B", 6.808, 6.796, 0.400, 0.400, 6.73},
-    {"30_disturbed_stationary_magnet_C", 2.149, 1.910, 0.984, 0.984, 2.57},
-    {"33_disturbed_attached_magnet_2cm", 1.742, 1.674, 0.482, 0.478, 3.75},
+    {"02_undisturbed_slow_rotation_B", 1.347, 1.291, 0.383, 0.383, 1.38},
+    {"07_undisturbed_fast_rotation_B", 1.571, 1.210, 1.001, 1.001, 1.75},
+    {"09_undisturbed_fast_rotation_with_breaks_B", 1.318, 0.987, 0.874, 0.874, 1.49},
+    {"11_undisturbed_slow_translation_B", 0.871, 0.789, 0.370, 0.370, 0.90},
+    {"16_undisturbed_fast_translation_B", 0.717, 0.497, 0.517, 0.517, 0.74},
+    {"25_disturbed_tapping_B", 1.646, 1.600, 0.385, 0.390, 1.62},
+    {"27_disturbed_phone_vibration_B", 6.677, 6.665, 0.405, 0.400, 6.73},
+    {"30_disturbed_stationary_magnet_C", 2.210, 1.979, 0.984, 0.984, 2.57},
+    {"33_disturbed_attached_magnet_2cm", 1.750, 1.683, 0.478, 0.478, 3.75},
 };
 
 std::vector<StampedOrientation> run_without_mag(const Trial& trial, const TrackerConfig& config) {
@@ -226,7 +226,7 @@ std::vector<StampedOrientation> run_offline(const Trial& trial, bool with_mag, d
 TEST(BroadRegression, OfflineSmootherMeansAsInTheReadme) {
   // The README's offline table (9D total, heading, inclination; 6D inclination, means over the nine
   // trials): a change that makes the smoother worse by 3 % fails here.
-  constexpr double kTotal = 1.787, kHeading = 1.624, kInclination = 0.544, kInclination6d = 0.544;
+  constexpr double kTotal = 1.799, kHeading = 1.638, kInclination = 0.544, kInclination6d = 0.544;
   double sum_total = 0.0, sum_heading = 0.0, sum_inclination = 0.0, sum_inclination_6d = 0.0;
   int trials = 0;
   for (const LayeredExpectation& x : kLayered) {

@@ -76,10 +76,11 @@ struct LayeredParams {
   double mag_tau_s = 15.0;
   /// Low-pass of the gyro whose value is the bias measurement at rest [s]; default 0.5.
   double rest_gyro_tau_s = 0.5;
-  /// The heading layer runs once per this period [s] with the gain of the period; the readings in
-  /// between are skipped: with τ = mag_tau_s of seconds, 50 corrections per second lose nothing
-  /// (BROAD mean total 2.023° at 0.01 s and 0.02 s, inclination 0.600° at both) and keep most of
-  /// the heading layer's cost off the per-sample path. Default 0.02; range ≥ 0 (0: every reading).
+  /// The heading layer runs once per this period [s] with the gain of the period, on the mean of
+  /// the field readings since its last run (in the 6D world frame): with τ = mag_tau_s of seconds,
+  /// 50 corrections per second lose nothing (BROAD mean total 2.023° at 0.01 s and 0.02 s,
+  /// inclination 0.600° at both) and keep most of the heading layer's cost off the per-sample
+  /// path. Default 0.02; range ≥ 0 (0: every reading).
   double heading_period_s = 0.02;
   /// Bias from the tilt correction in motion; default on.
   bool motion_bias = true;
@@ -187,6 +188,8 @@ struct LayeredState {
   double heading_elapsed_s = 0.0;    // since the last heading correction
   bool heading_started = false;
   bool last_heading_steady = false;
+  Vec3 field6_sum_uT = Vec3::Zero(); // the field readings since the last heading correction, in the 6D world frame
+  int field6_readings = 0;           // … how many
   double mag_init_gain = 1.0;        // 1/N over the first readings: fast initial heading
   MagDisturbanceState mag;
 
@@ -271,7 +274,9 @@ class LayeredFilter final : public OrientationFilter {
   std::optional<Eigen::Vector2d> correct_tilt(const Vec3& accel_m_s2, double dt_s);
   /// Heading layer; returns the rotation about world z it applied, nullopt when it made no steady
   /// correction (field disturbed or vertical, start-up averaging).
-  std::optional<double> correct_heading(const Vec3& mag_uT, const Quat& q_world6_body, double dt_s);
+  /// One heading correction from the field in the 6D world frame (the mean of the readings since
+  /// the last one) over dt_s.
+  std::optional<double> correct_heading(const Vec3& field6_uT, double dt_s);
   /// Closes the bias window: one Kalman step from what the layers corrected over it.
   void update_bias(const Mat3& r_world6_body);
 
@@ -298,6 +303,8 @@ class LayeredFilter final : public OrientationFilter {
   double accel_elapsed_s_ = 0.0;
   double mag_elapsed_s_ = 0.0;
   double heading_elapsed_s_ = 0.0;
+  Vec3 field6_sum_uT_ = Vec3::Zero();
+  int field6_readings_ = 0;
   bool heading_started_ = false;
   bool last_heading_steady_ = false;
   double mag_init_gain_ = 1.0;
