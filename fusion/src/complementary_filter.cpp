@@ -33,11 +33,12 @@ void ComplementaryFilter::restart_after_gap() {
   state_.time_since_start_s = 0.0;
   state_.since_mag_s = 0.0;  // the time in the gap was not observed: no reading stands for it
   state_.since_accel_s = 0.0;
+  state_.has_mag_lp = false;  // the device may have turned into another field in the gap
   integrator_.reset();
 }
 
 double ComplementaryFilter::heading_error(const Vec3& mag_body, const Vec3& up_body,
-                                          const Vec3& mag_world, bool in_startup) {
+                                          const Vec3& mag_world, bool in_startup, double interval_s) {
   const double norm2 = mag_body.squaredNorm();
   if (!(norm2 > 0.0)) return 0.0;
   const double norm = std::sqrt(norm2);
@@ -46,6 +47,18 @@ double ComplementaryFilter::heading_error(const Vec3& mag_body, const Vec3& up_b
   // on [−π/2, π/2]), so the steady state needs no asin.
   const double sin_dip = std::clamp(-mag_body.dot(up_body) / norm, -1.0, 1.0);
   ComplementaryState& s = state_;
+  if (!s.has_mag_lp || !(interval_s > 0.0)) {
+    s.mag_norm_lp_uT = norm;
+    s.mag_sin_dip_lp = sin_dip;
+    s.has_mag_lp = true;
+  } else {
+    if (interval_s != cached_mag_interval_s_) {
+      cached_mag_interval_s_ = interval_s;
+      cached_mag_alpha_ = -std::expm1(-interval_s / kMagTestLowpass_s);
+    }
+    s.mag_norm_lp_uT += cached_mag_alpha_ * (norm - s.mag_norm_lp_uT);
+    s.mag_sin_dip_lp += cached_mag_alpha_ * (sin_dip - s.mag_sin_dip_lp);
+  }
   if (in_startup || !s.has_mag_reference) {
     // The reference is the mean field of the start-up phase.
     const double dip = std::asin(sin_dip);
@@ -57,7 +70,7 @@ double ComplementaryFilter::heading_error(const Vec3& mag_body, const Vec3& up_b
     dip_bounds_for_reference_rad_ = std::numeric_limits<double>::quiet_NaN();  // stale now
   } else {
     const bool norm_bad = params_.mag_norm_tolerance_uT &&
-                          std::abs(norm - s.mag_reference_norm_uT) > *params_.mag_norm_tolerance_uT;
+                          std::abs(s.mag_norm_lp_uT - s.mag_reference_norm_uT) > *params_.mag_norm_tolerance_uT;
     bool dip_bad = false;
     if (params_.mag_dip_tolerance_rad) {
       if (s.mag_reference_dip_rad != dip_bounds_for_reference_rad_) {  // also after set_state()
@@ -67,7 +80,7 @@ double ComplementaryFilter::heading_error(const Vec3& mag_body, const Vec3& up_b
         sin_dip_low_ = std::sin(std::max(-kHalfPi, s.mag_reference_dip_rad - tol));
         sin_dip_high_ = std::sin(std::min(kHalfPi, s.mag_reference_dip_rad + tol));
       }
-      dip_bad = sin_dip < sin_dip_low_ || sin_dip > sin_dip_high_;
+      dip_bad = s.mag_sin_dip_lp < sin_dip_low_ || s.mag_sin_dip_lp > sin_dip_high_;
     }
     if (norm_bad || dip_bad) {
       status_ |= kStatusMagDisturbed;
@@ -163,7 +176,7 @@ void ComplementaryFilter::update(const FilterStep& step) {
       const double gain_per_s = gain_factor * params_.mag_gain_per_s;
       heading_scale = (gain_per_s * mag_interval_s > 1.0 ? 1.0 / gain_per_s : mag_interval_s) / step.dt_s;
     }
-    error_heading = heading_error(*step.mag_uT, up_body, R * *step.mag_uT, in_startup);
+    error_heading = heading_error(*step.mag_uT, up_body, R * *step.mag_uT, in_startup, mag_interval_s);
     if (status_ & kStatusMagDisturbed) {
       s.mag_rejected_s += mag_interval_s;
       if (params_.mag_reacquire_s && s.mag_rejected_s >= *params_.mag_reacquire_s) {

@@ -153,6 +153,9 @@ void fields(V& v, fusion::ComplementaryState& s) {
   v("has_mag_reference", s.has_mag_reference);
   v("mag_reference_norm_uT", s.mag_reference_norm_uT);
   v("mag_reference_dip_rad", s.mag_reference_dip_rad);
+  v("mag_norm_lp_uT", s.mag_norm_lp_uT);
+  v("mag_sin_dip_lp", s.mag_sin_dip_lp);
+  v("has_mag_lp", s.has_mag_lp);
   v("mag_startup_weight", s.mag_startup_weight);
   v("mag_rejected_s", s.mag_rejected_s);
   v("since_mag_s", s.since_mag_s);

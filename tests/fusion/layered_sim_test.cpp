@@ -246,6 +246,18 @@ TEST(LayeredOnSimulation, TurntableKeepsTiltAndHeading) {
 namespace imud::fusion {
 namespace {
 
+/// The built-in wobble as `imuctl sim wobble --rate R --duration 120` makes it, run through
+/// `config` as `imuctl fuse` would, scored (and its disturbed rows counted) from 10 s on.
+SimScore wobble_at(double rate_hz, const TrackerConfig& config) {
+  sim::Scenario s = sim::builtin_scenario("wobble");
+  s.imu.rate_hz = rate_hz;
+  RunOptions o;
+  o.duration_s = 120.0;
+  o.window_start_s = 10.0;
+  o.window_end_s = 120.0;
+  return run(s, config, o);
+}
+
 TEST(LayeredOnSimulation, TheHeadingHoldsAtAThousandReadingsASecond) {
   // The same wobble, its magnetometer read at 100 Hz and at 1 kHz (per reading √10 times the noise:
   // the model's noise density over the wider band). The heading layer runs every 20 ms at both; on
@@ -253,24 +265,38 @@ TEST(LayeredOnSimulation, TheHeadingHoldsAtAThousandReadingsASecond) {
   // never found the field undisturbed (heading RMSE 5.8° against 0.64° at 100 Hz). On the mean of
   // the readings since its last run, the faster rate is the better: the same noise density,
   // averaged over the same 20 ms.
-  // The built-in as `imuctl sim wobble --rate R` makes it, the tracker as `imuctl fuse` runs it.
-  RunOptions o;
-  o.duration_s = 120.0;
-  o.window_start_s = 10.0;
-  o.window_end_s = 120.0;
   SimScore score[2];
   double disturbed_fraction[2];
   for (int i = 0; i < 2; ++i) {
-    sim::Scenario s = sim::builtin_scenario("wobble");
-    s.imu.rate_hz = i == 0 ? 100.0 : 1000.0;
-    score[i] = run(s, TrackerConfig{}, o);
+    const double rate_hz = i == 0 ? 100.0 : 1000.0;
+    score[i] = wobble_at(rate_hz, TrackerConfig{});
     disturbed_fraction[i] = score[i].window_disturbed_fraction;
     std::printf("%4.0f Hz: heading %.3f deg, inclination %.3f deg; field called disturbed on %.1f %% of 10-120 s\n",
-                s.imu.rate_hz, score[i].heading_rms_deg, score[i].inclination_rms_deg, 100 * disturbed_fraction[i]);
+                rate_hz, score[i].heading_rms_deg, score[i].inclination_rms_deg, 100 * disturbed_fraction[i]);
   }
   EXPECT_LT(disturbed_fraction[1], 0.01);
   EXPECT_LT(score[1].heading_rms_deg, 1.2 * score[0].heading_rms_deg);
   EXPECT_LT(score[1].heading_rms_deg, 1.0);
+}
+
+}  // namespace
+}  // namespace imud::fusion
+
+namespace imud::fusion {
+namespace {
+
+TEST(ComplementaryOnSimulation, TheFieldTestHoldsAtAThousandReadingsASecond) {
+  // The complementary filter tests each field reading's norm and dip against its reference; read
+  // one by one at 1 kHz (6 µT of noise per axis and reading) 38 % of them failed, against 4 in
+  // 12,000 at 100 Hz. Tested low-passed over kMagTestLowpass_s, the same noise at both rates.
+  TrackerConfig config;
+  config.filter = "complementary";
+  for (const double rate_hz : {100.0, 1000.0}) {
+    const SimScore score = wobble_at(rate_hz, config);
+    std::printf("%4.0f Hz: heading %.3f deg; field called disturbed on %.2f %% of 10-120 s\n", rate_hz,
+                score.heading_rms_deg, 100 * score.window_disturbed_fraction);
+    EXPECT_LT(score.window_disturbed_fraction, 0.001) << rate_hz << " Hz";
+  }
 }
 
 }  // namespace

@@ -77,7 +77,18 @@ struct ComplementaryState {
   double mag_rejected_s = 0.0;           // how long the field has been rejected in a row
   double since_mag_s = 0.0;              // time since the last magnetometer reading (or start, gap)
   double since_accel_s = 0.0;            // time since the last accelerometer reading (or start, gap)
+  // The readings' norm and sine of dip low-passed over kMagTestLowpass_s: what the tolerances test.
+  double mag_norm_lp_uT = 0.0;
+  double mag_sin_dip_lp = 0.0;
+  bool has_mag_lp = false;
 };
+
+/// The field's norm and dip are tested low-passed over this [s], so that the test sees the same
+/// noise at any field rate: a reading's own noise grows as the square root of the rate (the
+/// simulated wobble's magnetometer at 1 kHz: 6 µT per axis), and tested reading by reading, 38 % of
+/// the readings at 1 kHz were rejected, 4 in 12,000 at 100 Hz (heading RMSE 3.04° against 0.92°).
+/// The layered filter's detector low-passes over the same 0.05 s (mag_disturbance.hpp).
+inline constexpr double kMagTestLowpass_s = 0.05;
 
 class ComplementaryFilter final : public OrientationFilter {
  public:
@@ -97,8 +108,9 @@ class ComplementaryFilter final : public OrientationFilter {
 
  private:
   /// Heading error about world z [rad-ish: sin of the angle], 0 when the field is not used.
+  /// `interval_s`: the time the reading stands for (since the previous one).
   double heading_error(const Vec3& mag_body_uT, const Vec3& up_body, const Vec3& mag_world_uT,
-                       bool in_startup);
+                       bool in_startup, double interval_s);
 
   ComplementaryParams params_;
   // Derived once from params_.
@@ -107,6 +119,8 @@ class ComplementaryFilter final : public OrientationFilter {
   double integral_gain_per_s2_ = 0.0;
   double cached_dt_s_ = -1.0;  // the low-pass coefficient is recomputed only when the interval changes
   double cached_alpha_ = 1.0;
+  double cached_mag_interval_s_ = -1.0;  // the same for the field test's low-pass
+  double cached_mag_alpha_ = 1.0;
   // sin of the dip tolerance bounds, for the reference dip they were computed from (NaN: none).
   double dip_bounds_for_reference_rad_ = std::numeric_limits<double>::quiet_NaN();
   double sin_dip_low_ = -1.0;
