@@ -61,7 +61,7 @@ void BM_OnlineTracker(benchmark::State& state) {
 
 }  // namespace
 
-// Minutes of recording: the hour is the length (1 GB of samples and results; one iteration).
+// Minutes of recording: the hour is the length (1 GB of samples and results; three iterations).
 BENCHMARK(BM_Offline)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Offline)->Arg(60)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OnlineTracker)->Unit(benchmark::kMillisecond);

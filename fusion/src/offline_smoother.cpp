@@ -133,9 +133,10 @@ class PassVariance {
 
 // What the passes keep per accepted sample, as compactly as the combination allows: an hour at
 // 1 kHz is 3.6 million of each, and every page of them costs a fault on first touch (64 + 24 bytes
-// instead of 88 + 40: an hour's smoothing went from 1007 to 874 ns a sample, bench/offline_bench.cpp). The orientations the combination
-// differences are kept in double for the forward pass; the backward pass's in float (6e-8 of a
-// unit quaternion, 1e-5°), the rate and bias (outputs only) in float.
+// instead of 88 + 40: an hour's smoothing went from 1007 to 874 ns a sample,
+// bench/offline_bench.cpp). The forward pass's orientation, which the combination differences
+// against, is kept in double; the backward pass's in float (6e-8 of a unit quaternion, 1e-5°), and
+// the rate and bias (outputs only) in float.
 
 /// A unit quaternion as four unaligned numbers (Eigen's own would pad the points to 16 bytes).
 template <typename T>

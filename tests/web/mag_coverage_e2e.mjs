@@ -90,11 +90,10 @@ function turntableShares(tiltDeg, field) {
 // ---- the page -----------------------------------------------------------------------------------
 
 const summary = (page, device) => page.evaluate((d) => imudPage.magCoverage.summary(d), device);
-const panelText = (page) => page.evaluate(() => ({
-  device: document.getElementById("mag-device").value,
-  covered: document.getElementById("mag-covered").textContent,
-  missing: document.getElementById("mag-missing").textContent,
-  dataCovered: document.getElementById("mag-panel").dataset.covered,
+/// The device picked in the panel's menu, and the one the panel last drew.
+const panelDevices = (page) => page.evaluate(() => ({
+  picked: document.getElementById("mag-device").value,
+  drawn: document.getElementById("mag-panel").dataset.device,
 }));
 
 const panelWithItsSummary = (page, device) => page.evaluate((d) => new Promise((resolve, reject) => {
@@ -209,8 +208,10 @@ async function main() {
     // What the panel shows is its cells, for each device picked.
     for (const [k, d] of Object.entries(kDevices)) {
       await page.selectOption("#mag-device", d);
-      await waitFor(`the panel on ${k}`, async () => (await panelText(page)).device === d &&
-        (await page.evaluate(() => document.getElementById("mag-panel").dataset.device)) === d, 3000, 50);
+      await waitFor(`the panel on ${k}`, async () => {
+        const p = await panelDevices(page);
+        return p.picked === d && p.drawn === d;
+      }, 3000, 50);
       // The panel redraws at most every few hundred ms while readings keep arriving, so its text is
       // compared with the summary of the same readings: read both in an animation frame after one
       // where the panel has drawn everything that has arrived (no message can land within a frame).
@@ -287,11 +288,11 @@ async function main() {
         if (k === "equator") {
           assert.equal(r.covered, centred.cellsCovered, `${k}: imuctl and the page's cells on the recording`);
           assert.equal(r.missing, joinDirections(centred.missing), `${k}: imuctl's missing directions`);
+          assert.equal(r.missing, joinDirections(got[k].missing), "equator: imuctl and the page live");
         } else {
           assert.ok(Math.abs(r.covered - centred.cellsCovered) <= 2,
                     `${k}: imuctl ${r.covered} and the page's ${centred.cellsCovered} cells on the recording`);
         }
-        if (k === "equator") assert.equal(r.missing, joinDirections(got[k].missing), "equator: imuctl and the page live");
       }
     }
     assert.deepEqual(pageErrors, [], "JavaScript errors on the page");

@@ -27,9 +27,10 @@ namespace imud::fusion {
 inline constexpr int kFieldLagHalfWindowRows = 2;
 /// One window in this many is summed (on BROAD's 50,000 rows, 12,000 windows) …
 inline constexpr std::size_t kFieldLagStride = 4;
-/// … or in more, so that about this many are: a longer recording does not measure its lag better
-/// for more windows (the lag is the device's), and an hour at 1 kHz would otherwise spend 75 ns a
-/// row here, a fifth of the smoother's cost.
+/// … or in more, so that at most about this many are (the stride counts rows, so fewer where the
+/// field is not on every row): a longer recording does not measure its lag better for more windows
+/// (the lag is the device's), and an hour at 1 kHz would otherwise spend 75 ns a row here, a fifth
+/// of the smoother's cost.
 inline constexpr std::size_t kFieldLagMaxWindows = 12'000;
 /// A shift is taken only where its residual is below lag 0's by more than this many standard
 /// errors of the mean difference over the windows (the usual three-sigma test): noise alone picks a
