@@ -38,20 +38,36 @@ ClipBridgeUpdate ClipBridge::update(const Vec3& omega, double dt_s, unsigned cli
   s_.t_s += dt_s;
   // The path starts at the reading before the first clipped one: a clip's entry crossing lies
   // between the two.
-  if (s_.path.empty() && clipped_axes != 0 && !active()) s_.path.push_back({t_before_s, q_before});
+  if (s_.path.empty() && clipped_axes != 0 && !active()) s_.path.push_back({t_before_s, q_before, Vec3::Zero()});
   if (!s_.path.empty() && !s_.path_overflowed) {
-    if (s_.path.size() < kMaxClipSteps) s_.path.push_back({s_.t_s, q_after});
+    if (s_.path.size() < kMaxClipSteps) s_.path.push_back({s_.t_s, q_after, Vec3::Zero()});
     else s_.path_overflowed = true;
   }
+  const bool path_whole = !s_.path.empty() && !s_.path_overflowed;
   ClipBridgeUpdate out;
-  for (int i = 0; i < 3; ++i)
-    out.missed_rad(i) = axis_update(i, omega(i), (clipped_axes >> i) & 1u);
-  out.q_inertial_body = q_after;
-  if (!out.missed_rad.isZero()) {
-    // Laid along the path when it was kept whole; else at once, here.
-    out.q_inertial_body = s_.path_overflowed || s_.path.empty() ? Quat(q_after * exp_rotation_vector(out.missed_rad))
-                                                                 : s_.path.back().q_inertial_body;
+  Vec3 at_once_rad = Vec3::Zero();  // what closed here, where the path was not kept whole
+  for (int i = 0; i < 3; ++i) {
+    const AxisClose closed = axis_update(i, omega(i), (clipped_axes >> i) & 1u);
+    out.missed_rad(i) = closed.area_rad;
+    at_once_rad(i) = closed.area_rad - closed.guess_rad;
   }
+  // Laid along the path when it was kept whole (lay() rewrote its end); else at once, here.
+  Quat q = path_whole ? s_.path.back().q_inertial_body : q_after;
+  if (!path_whole && !at_once_rad.isZero()) q = q * exp_rotation_vector(at_once_rad);
+  // What the guess of the clips still open adds over this reading.
+  const Vec3 predicted_rad = predicted_missed_rad();
+  Vec3 guess_rad = Vec3::Zero();
+  for (int i = 0; i < 3; ++i) {
+    if (s_.axes[i].phase == Phase::free) continue;
+    guess_rad(i) = predicted_rad(i) - s_.axes[i].guessed_rad;
+    s_.axes[i].guessed_rad = predicted_rad(i);
+  }
+  if (!guess_rad.isZero()) q = (q * exp_rotation_vector(guess_rad)).normalized();
+  if (path_whole) {
+    s_.path.back().q_inertial_body = q;
+    s_.path.back().guess_rad = guess_rad;
+  }
+  out.q_inertial_body = q;
   if (!s_.path.empty() && !active()) {
     s_.path.clear();  // keeps its capacity: the next clip does not allocate
     s_.path_overflowed = false;
@@ -65,6 +81,7 @@ void ClipBridge::lay(int axis, double s, double t_enter, double t_exit, double e
   // h10 = u³ − 2u² + u and h11 = u³ − u²: T² (m0 (u⁴/4 − 2u³/3 + u²/2) + m1 (u⁴/4 − u³/3)).
   const double span_s = t_exit - t_enter;
   const auto area_to = [&](double t) {
+    if (!(span_s > 0.0)) return 0.0;  // no peak: only the guess is taken back
     const double u = std::clamp((t - t_enter) / span_s, 0.0, 1.0);
     const double u2 = u * u, u3 = u2 * u, u4 = u3 * u;
     return span_s * span_s *
@@ -79,7 +96,8 @@ void ClipBridge::lay(int axis, double s, double t_enter, double t_exit, double e
     q_previous_old = step.q_inertial_body;
     const double area = area_to(step.t_s);
     Vec3 excess_rad = Vec3::Zero();
-    excess_rad(axis) = s * (area - area_before);
+    excess_rad(axis) = s * (area - area_before) - step.guess_rad(axis);  // the step carried its guess
+    step.guess_rad(axis) = 0.0;
     area_before = area;
     q_new = q_new * q_step;
     if (excess_rad(axis) != 0.0) q_new = q_new * exp_rotation_vector(excess_rad);
@@ -88,7 +106,7 @@ void ClipBridge::lay(int axis, double s, double t_enter, double t_exit, double e
   }
 }
 
-double ClipBridge::axis_update(int axis, double v, bool clipped) {
+ClipBridge::AxisClose ClipBridge::axis_update(int axis, double v, bool clipped) {
   Axis& a = s_.axes[axis];
   const double t = s_.t_s;
   const auto remember = [&a](double value, double time) {
@@ -102,7 +120,7 @@ double ClipBridge::axis_update(int axis, double v, bool clipped) {
     case Phase::free: {
       if (!clipped) {
         remember(v, t);
-        return 0.0;
+        return {};
       }
       // Entering: seen from the rail's side (s = ±1), the readings before rise toward it.
       a.rail = v;
@@ -116,7 +134,7 @@ double ClipBridge::axis_update(int axis, double v, bool clipped) {
         if (a.entry_slope > 0.0)
           a.t_enter = std::clamp(a.t1 + s * (a.rail - a.v1) / a.entry_slope, a.t1, t);
       }
-      return 0.0;
+      return {};
     }
     case Phase::clipped:
       if (clipped) {
@@ -126,12 +144,12 @@ double ClipBridge::axis_update(int axis, double v, bool clipped) {
         a.history = 0;
         remember(v, t);
       }
-      return 0.0;
+      return {};
     case Phase::exiting: {
       if (clipped) {  // back on the rail after one reading: the same clip goes on
         a.phase = Phase::clipped;
         a.t_last_clipped = t;
-        return 0.0;
+        return {};
       }
       remember(v, t);
       a.phase = Phase::free;
@@ -140,7 +158,13 @@ double ClipBridge::axis_update(int axis, double v, bool clipped) {
       const double t_exit =
           exit_slope < 0.0 ? std::clamp(a.t2 + s * (a.rail - a.v2) / exit_slope, a.t_last_clipped, a.t2) : 0.0;
       const double span_s = t_exit - a.t_enter;
-      if (!(a.entry_slope > 0.0) || !(exit_slope < 0.0) || !(span_s > 0.0)) return 0.0;  // no peak: nothing added
+      AxisClose closed;
+      closed.guess_rad = a.guessed_rad;
+      a.guessed_rad = 0.0;
+      if (!(a.entry_slope > 0.0) || !(exit_slope < 0.0) || !(span_s > 0.0)) {  // no peak: the guess is taken back
+        if (closed.guess_rad != 0.0) lay(axis, s, 0.0, 0.0, 0.0, 0.0);
+        return closed;
+      }
       lay(axis, s, a.t_enter, t_exit, a.entry_slope, exit_slope);
       const double area_rad = span_s * span_s * (a.entry_slope - exit_slope) / 12.0;
       a.peaks = std::min(a.peaks + 1, kCurvatureMemory);
@@ -148,10 +172,11 @@ double ClipBridge::axis_update(int axis, double v, bool clipped) {
       a.peak_curvature += (curvature - a.peak_curvature) / a.peaks;
       a.peak_curvature2 += (curvature * curvature - a.peak_curvature2) / a.peaks;
       a.peak_area_rad += (area_rad - a.peak_area_rad) / a.peaks;
-      return s * area_rad;
+      closed.area_rad = s * area_rad;
+      return closed;
     }
   }
-  return 0.0;
+  return {};
 }
 
 }  // namespace imud::fusion

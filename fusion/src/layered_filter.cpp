@@ -366,15 +366,18 @@ void LayeredFilter::update(const FilterStep& step) {
   const Quat q_before_step = q_inertial_at_gyro_;  // at the previous new gyro reading
   propagate(omega_rad_s, dt, step.gyro_held);
   uncertainty_.propagate(dt);
-  // A clip: the rotation the rail hid is bridged when the clip closes (clip_bridge.hpp), along the
-  // path the body took through it, and the layers then catch up on what the bridge did not get
-  // right (start_catch_up). The readings during the clip keep correcting: holding them back until
-  // the bridge is laid was far worse on the simulator's truth.
+  // A clip: while it is open the inertial layer turns by the bridge's guess of what the rail hides
+  // as well as by the readings; when the clip closes the rotation the rail hid is measured
+  // (clip_bridge.hpp) and laid along the path the body took through it in place of the guess, and
+  // the layers then catch up on what the bridge did not get right (start_catch_up). The readings
+  // during the clip keep correcting: holding them back until the bridge is laid was far worse on
+  // the simulator's truth, and with the guess in the path they correct an orientation that is off
+  // by the guess's error rather than by all the rail hides.
   if (!step.gyro_held) {
     const bool was_clipped = clip_bridge_.active();
     const ClipBridgeUpdate bridged =
         clip_bridge_.update(omega_rad_s, gyro_span_s, step.gyro_clipped_axes, q_before_step, q_inertial_body_);
-    if (!bridged.missed_rad.isZero()) {
+    if (was_clipped || step.gyro_clipped_axes != 0) {
       q_inertial_body_ = bridged.q_inertial_body;
       q_inertial_at_gyro_ = q_inertial_body_;
     }
@@ -491,12 +494,6 @@ void LayeredFilter::update(const FilterStep& step) {
   }
 
   q_world_body_ = vertical_times(q_heading_, q6);
-  // Inside a clip the published orientation carries the bridge's guess of what the rail hides so
-  // far (the state does not: the bridge lays the measured peak when the clip closes).
-  if (clipped_) {
-    const Vec3 predicted_rad = clip_bridge_.predicted_missed_rad();
-    if (!predicted_rad.isZero()) q_world_body_ = (q_world_body_ * exp_rotation_vector_fast(predicted_rad)).normalized();
-  }
   if (params_.output_lead_s) {
     q_world_body_ = (q_world_body_ * exp_rotation_vector_fast(omega_rad_s * *params_.output_lead_s)).normalized();
   }

@@ -35,12 +35,14 @@ void fields(V& v, fusion::ClipAxisState& s) {
   v("peak_curvature2", s.peak_curvature2);
   v("peak_area_rad", s.peak_area_rad);
   v("peaks", s.peaks);
+  v("guessed_rad", s.guessed_rad);
 }
 
 template <class V>
 void fields(V& v, fusion::ClipStep& s) {
   v("t_s", s.t_s);
   v("q_inertial_body", s.q_inertial_body);
+  v("guess_rad", s.guess_rad);
 }
 
 template <class V>

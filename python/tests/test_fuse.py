@@ -132,8 +132,10 @@ def test_state_round_trip_continues_exactly(wobble_csv, cls):
     if cls is imud.LayeredFilter:
         # An open clip's path (a list of steps) goes through the dict and back as it was.
         assert state["clip"]["path"] == [] and state["clip"]["path_overflowed"] is False
-        state["clip"]["path"] = [{"t_s": 1.25, "q_inertial_body": np.array([0.6, 0.0, 0.8, 0.0])},
-                                 {"t_s": 1.26, "q_inertial_body": np.array([0.0, 1.0, 0.0, 0.0])}]
+        state["clip"]["path"] = [{"t_s": 1.25, "q_inertial_body": np.array([0.6, 0.0, 0.8, 0.0]),
+                                  "guess_rad": np.zeros(3)},
+                                 {"t_s": 1.26, "q_inertial_body": np.array([0.0, 1.0, 0.0, 0.0]),
+                                  "guess_rad": np.array([0.0, 0.0, 0.02])}]
         fresh.state = state
         assert_same_state(fresh.state, state)
         state["clip"]["path"] = [{"t_s": 1.25}]

@@ -188,14 +188,19 @@ TEST(ImperfectSimulation, LayeredErrorStaysWithinTwentyPercentOfTheCleanTrial) {
     if (c.gyro_saturated > 0) {
       // What the gyro did not see above its rail is seen only by gravity and the field: the bridge
       // laid along the path, the catch-up and the guess inside open clips bring the error down
-      // from 6.98° (9D) and 4.08° (6D) with none of them to 1.53° and 1.12°. Without the guess
+      // from 6.98° (9D) and 4.08° (6D) with none of them to 1.29° and 0.94°. Without the guess
       // 2.39° and 1.68°: during a clip (15 % of the rows here) the estimate lagged by what the
-      // rail hides until the clip closed (5.2° RMS on those rows, 2.4° with the guess; 1.3° on
-      // the rest); with the heading catching up at 5 s instead of 1 s, 2.78° in 9D; with the
-      // bridge laid at the clip's end, 4.0° and 2.6°. Still about twice the clean trial's.
-      // Bounds with some margin.
-      EXPECT_LE(l9, 1.7);
-      EXPECT_LE(l6, 1.25);
+      // rail hides until the clip closed (5.2° RMS on those rows); with the guess added to the
+      // published orientation only, 1.53° and 1.12° (2.4° on the clipped rows, 1.3° on the rest:
+      // the readings during the clip corrected an orientation that lacked the whole excess, and
+      // the tilt low-pass kept that); with the guess in the inertial path, as now, 2.0° and 1.1°.
+      // With the heading catching up at 5 s instead of 1 s, 2.78° in 9D; with the bridge laid at
+      // the clip's end, 4.0° and 2.6°. Still about twice the clean trial's: a perfect guess and
+      // bridge (the clean trial's readings laid in their place) leave 0.93° and 0.94° on those
+      // rows, the catch-up and the bias held still during clips the rest. Bounds with some margin
+      // (the guess only at the output fails them).
+      EXPECT_LE(l9, 1.45);
+      EXPECT_LE(l6, 1.08);
       EXPECT_LT(l9, c9);
       continue;
     }
@@ -294,6 +299,51 @@ TEST(ClipBridgePrediction, APeakLikeTheOnesBeforeIsPredictedInsideTheClip) {
   EXPECT_GE(clips, 12);  // 12 s of a 0.5 Hz swing: a peak and a trough a period
   EXPECT_GT(checked, 40);
   EXPECT_LT(worst_relative, 0.15);
+}
+
+TEST(ClipBridgePrediction, TheGuessIsInThePathAndTheMeasuredPeakReplacesIt) {
+  // The swing above about one axis, with the orientation chained through the bridge as the filter
+  // does (each step from the bridge's last orientation). About one axis rotations add, so the
+  // angle the bridge's path is off from the truth can be followed exactly. Inside a clip the
+  // guess is in the path: off by much less than the rail has hidden. When the clip closes, what
+  // the clip added to that offset is the measured peak's own error (missed_rad less the hidden
+  // area), whatever the guess was along the way.
+  ClipBridge bridge;
+  constexpr double kDt = 0.01, kRail = 5.0;
+  const double w = 2.0 * std::numbers::pi * 0.5;
+  Quat q = Quat::Identity();
+  double true_angle_rad = 0.0, hidden_rad = 0.0, offset_at_entry_rad = 0.0;
+  const auto offset_rad = [&](const Quat& qq) { return 2.0 * std::atan2(qq.x(), qq.w()) - true_angle_rad; };
+  bool was_clipped = false;
+  int clips_closed = 0, guessed_readings = 0;
+  for (int k = 1; k <= 1200; ++k) {
+    const double t = k * kDt;
+    const double mean = 6.0 * (std::sin(w * t) - std::sin(w * (t - kDt))) / (w * kDt);
+    const bool clipped = std::abs(mean) >= kRail;
+    const double read = std::clamp(mean, -kRail, kRail);
+    if (clipped && !was_clipped && !bridge.active()) {
+      hidden_rad = 0.0;
+      offset_at_entry_rad = offset_rad(q);
+    }
+    if (clipped) hidden_rad += (mean - read) * kDt;
+    true_angle_rad += mean * kDt;
+    const Quat q_after = q * exp_rotation_vector(Vec3(read * kDt, 0.0, 0.0));
+    const ClipBridgeUpdate u = bridge.update(Vec3(read, 0.0, 0.0), kDt, clipped ? 1u : 0u, q, q_after);
+    q = u.q_inertial_body;
+    if (clipped && bridge.predicted_missed_rad().x() != 0.0 && std::abs(hidden_rad) > 0.05) {
+      ++guessed_readings;
+      EXPECT_LT(std::abs(offset_rad(q) - offset_at_entry_rad), 0.15 * std::abs(hidden_rad)) << "t " << t;
+    }
+    if (u.missed_rad.x() != 0.0) {
+      ++clips_closed;
+      EXPECT_NEAR(offset_rad(q) - offset_at_entry_rad, u.missed_rad.x() - hidden_rad, 1e-9) << "t " << t;
+    }
+    was_clipped = clipped;
+  }
+  // 12 swings past a rail in 12 s; the first starts on the rail (no entry to measure), the last is
+  // still open at the end.
+  EXPECT_GE(clips_closed, 10);
+  EXPECT_GT(guessed_readings, 40);
 }
 
 TEST(ClipBridgePrediction, SmallBesideTheBridgeForARateSittingAtTheRail) {

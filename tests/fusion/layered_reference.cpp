@@ -206,7 +206,7 @@ void ReferenceLayeredFilter::update(const FilterStep& step) {
     const bool was_clipped = clip_bridge_.active();
     const ClipBridgeUpdate bridged =
         clip_bridge_.update(omega, gyro_span_s, step.gyro_clipped_axes, q_before_step, q_inertial_body_);
-    if (!bridged.missed_rad.isZero()) {
+    if (was_clipped || step.gyro_clipped_axes != 0) {  // the guess inside the clip, the peak laid at its end
       q_inertial_body_ = bridged.q_inertial_body.normalized();
       q_inertial_at_gyro_ = q_inertial_body_;
     }
@@ -288,7 +288,6 @@ void ReferenceLayeredFilter::update(const FilterStep& step) {
   }
 
   q_world_body_ = (q_heading_ * q6).normalized();
-  if (clipped_) q_world_body_ = (q_world_body_ * exp_exact(clip_bridge_.predicted_missed_rad())).normalized();
   if (params_.output_lead_s) q_world_body_ = (q_world_body_ * exp_exact(omega * *params_.output_lead_s)).normalized();
   if (catching_up_) {
     catch_up_left_s_ -= dt;

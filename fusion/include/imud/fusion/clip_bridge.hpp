@@ -20,6 +20,13 @@
 // each step's own rotation followed by the part of the Hermite segment's area that falls in that
 // step. Two axes clipped at once are laid one after the other, each on the path the other's bridge
 // already corrected. A clip longer than kMaxClipSteps readings is laid at once at its end.
+//
+// While the clip is open the path already carries a guess (predicted_missed_rad): each reading's
+// step includes what the guess added since the previous one, so the orientation the filter
+// corrects with gravity and the field during the clip is the guessed one, not one that lags by all
+// the rail hides (up to 15° a clip on a swinging body). When the clip closes, the measured peak
+// replaces the guess step by step: each step gets the Hermite segment's area in it less the guess
+// it carried. A clip that closes with no peak to measure takes its guess back the same way.
 
 #include "imud/fusion/rotation.hpp"
 
@@ -45,6 +52,7 @@ struct ClipAxisState {
   double peak_curvature2 = 0.0;  // the same mean of its square [rad²/s⁶]
   double peak_area_rad = 0.0;    // the same mean of the bridged areas [rad]
   int peaks = 0;  // bridged so far, up to kCurvatureMemory
+  double guessed_rad = 0.0;  // of the open clip's guess, what the path carries so far [rad, ± the rail's side]
 };
 
 /// Peaks the learnt curvature averages over (a running mean, then exponential over this many).
@@ -65,6 +73,7 @@ inline constexpr double kMaxAreaFactor = 2.0;
 struct ClipStep {
   double t_s = 0.0;
   Quat q_inertial_body = Quat::Identity();
+  Vec3 guess_rad = Vec3::Zero();  // the guess this step added [rad, body]
 };
 
 /// A clip longer than this many readings (4 s at 250 Hz, 1 s at 1 kHz) is laid at its end in one
@@ -83,17 +92,19 @@ struct ClipBridgeState {
 /// What one reading did to the bridge.
 struct ClipBridgeUpdate {
   Vec3 missed_rad = Vec3::Zero();  // the rotation vector [rad, body] clips closed here missed
-  Quat q_inertial_body = Quat::Identity();  // q_after with those clips laid along the path
+  /// q_after with the open clips' guess added and the clips closed here laid along the path.
+  Quat q_inertial_body = Quat::Identity();
 };
 
 class ClipBridge {
  public:
   /// One new gyro reading (omega [rad/s, body], over the dt_s since the previous new reading), its
   /// clipped axes (bit i: axis i at its rail), and the inertial orientation at the previous reading
-  /// (q_before) and after this reading's step (q_after). The result's missed_rad is the rotation
-  /// vector [rad, body] the clipped axes missed, non-zero on the reading that closes a clip; its
-  /// orientation is q_after, or on that reading the orientation the path through the clip reaches
-  /// with the missed rotation laid where it happened.
+  /// (q_before, as this bridge returned it) and after this reading's step from there (q_after).
+  /// The result's missed_rad is the rotation vector [rad, body] the clipped axes missed, non-zero
+  /// on the reading that closes a clip; its orientation is q_after with what the guess of the open
+  /// clips added over this reading, and on a closing reading the orientation the path through the
+  /// clip reaches with the missed rotation laid where it happened in place of the guess.
   ClipBridgeUpdate update(const Vec3& omega_rad_s, double dt_s, unsigned clipped_axes, const Quat& q_before,
                           const Quat& q_after);
   /// Some axis is clipped or its clip is still to be closed.
@@ -105,9 +116,8 @@ class ClipBridge {
   /// curvature at its peaks is what carries over from one swing to the next (a swing of amplitude
   /// A clipped at R peaks with curvature A w², nearly R w² for every clip of one motion, where the
   /// clip's length goes as √(A − R) and does not). Zero where nothing has been learnt, the peaks
-  /// disagree (kMinPeaksToPredict, kCurvatureSpread) or the entry was no peak. The filter
-  /// publishes its orientation with this added; its state is not changed: the bridge replaces the
-  /// guess with the measured peak when the clip closes.
+  /// disagree (kMinPeaksToPredict, kCurvatureSpread) or the entry was no peak. update() adds it
+  /// to the path as it grows and replaces it with the measured peak when the clip closes.
   Vec3 predicted_missed_rad() const;
   void reset();
 
@@ -117,12 +127,18 @@ class ClipBridge {
  private:
   using Axis = ClipAxisState;
   using Phase = ClipAxisState::Phase;
-  /// One axis's reading; on the reading that closes its clip, returns the area above the rail [rad]
-  /// and lays it along the path (lay()).
-  double axis_update(int axis, double v, bool clipped);
-  /// Integrates the path again with the Hermite segment of a closed clip on `axis` between t_enter
-  /// and t_exit (entry and exit slopes seen from the rail's side s) added in each step it covers;
-  /// nothing when the path was not kept whole (the caller lays the clip at once).
+  /// What one axis's reading closed.
+  struct AxisClose {
+    double area_rad = 0.0;   // the measured peak above the rail [rad, signed]; 0 when none
+    double guess_rad = 0.0;  // the guess the path carried for it [rad, signed], now replaced
+  };
+  /// One axis's reading; on the reading that closes its clip, lays the measured area above the
+  /// rail along the path in place of the guess (lay()) and says what it laid.
+  AxisClose axis_update(int axis, double v, bool clipped);
+  /// Integrates the path again with, in each step, the Hermite segment's area in it of a closed
+  /// clip on `axis` between t_enter and t_exit (entry and exit slopes seen from the rail's side s;
+  /// none when span_s is 0) less the guess that step carried on that axis; nothing when the path
+  /// was not kept whole (the caller lays the clip at once).
   void lay(int axis, double s, double t_enter, double t_exit, double entry_slope, double exit_slope);
 
   ClipBridgeState s_;

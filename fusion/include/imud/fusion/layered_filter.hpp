@@ -62,7 +62,11 @@ inline constexpr double kMaxLatency_s = 0.05;
 /// noise, which a second's readings average down. Same trials, heading at 5 s → 1 s: 2.78° →
 /// 2.40° (9D; 6D is the tilt layer alone, unchanged at 1.68°), tumbling (clipped at 2.95 and
 /// 2.9 rad/s) 18.8° → 19.1° and 22.2° → 22.5°. (All before the guess inside open clips,
-/// ClipBridge::predicted_missed_rad, which takes the first case to 1.53° / 1.12°.)
+/// ClipBridge::predicted_missed_rad, which takes the first case to 1.29° / 0.94°, the tumbling
+/// unchanged at 19.1°.)
+/// Also tried with the guess: no tilt catch-up at all (the swinging body's rows after a clip
+/// 1.11° → 0.97°, the tumbling 19.1° → 27.4°); tilt catch-up only after a clip the bridge could not
+/// measure (a later measured clip ending it early): 2.17° on the swinging body, worse than either.
 inline constexpr double kCatchUpTauFraction = 1.0 / 3.0;
 /// A magnetometer silent this long [s] counts as gone for the bias from the heading layer (its
 /// last reading no longer stands for the time since); any slower field still corrects heading.
