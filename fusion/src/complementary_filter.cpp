@@ -26,6 +26,8 @@ ComplementaryFilter::ComplementaryFilter(const ComplementaryParams& params)
 void ComplementaryFilter::initialize(const Quat& q_world_body) {
   state_ = ComplementaryState{};
   state_.q_world_body = q_world_body.normalized();
+  state_.q_at_gyro = state_.q_world_body;
+  clip_.reset();
   integrator_.reset();
 }
 
@@ -34,6 +36,8 @@ void ComplementaryFilter::restart_after_gap() {
   state_.since_mag_s = 0.0;  // the time in the gap was not observed: no reading stands for it
   state_.since_accel_s = 0.0;
   state_.has_mag_lp = false;  // the device may have turned into another field in the gap
+  state_.q_at_gyro = state_.q_world_body;
+  state_.gyro_elapsed_s = 0.0;
   integrator_.reset();
 }
 
@@ -202,12 +206,35 @@ void ComplementaryFilter::update(const FilterStep& step) {
                            .cwiseMin(params_.integral_limit_rad_s);
   }
 
-  const Vec3 omega = step.omega_body_rad_s + s.integral_rad_s + correction;
-  if (step.dt_s > 0.0) {
-    s.q_world_body = integrator_.step(s.q_world_body, omega, step.dt_s);
-    s.time_since_start_s += step.dt_s;
+  // The gyro's rate (bias-corrected by the integral term) and the corrections' rate, which stand
+  // for different times on a held row: the corrections for this row, the gyro for the time since
+  // its last new reading.
+  const Vec3 gyro_rad_s = step.omega_body_rad_s + s.integral_rad_s;
+  s.gyro_elapsed_s += step.dt_s;
+  if (step.gyro_held) {
+    if (step.dt_s > 0.0) {
+      s.q_at_gyro = (s.q_at_gyro * exp_rotation_vector(correction * step.dt_s)).normalized();
+      s.time_since_start_s += step.dt_s;
+    }
+    s.q_world_body = (s.q_at_gyro * exp_rotation_vector(gyro_rad_s * s.gyro_elapsed_s)).normalized();
   } else {
-    integrator_.set_previous_rate(omega);
+    const double gyro_dt_s = s.gyro_elapsed_s;
+    s.gyro_elapsed_s = 0.0;
+    const Quat q_before = s.q_at_gyro;
+    if (gyro_dt_s > 0.0) {
+      // ω_gyro Δt_gyro + correction Δt over the gyro's interval (exactly ω + correction when every
+      // row is new).
+      const Vec3 omega = step.dt_s == gyro_dt_s ? Vec3(gyro_rad_s + correction)
+                                                : Vec3(gyro_rad_s + correction * (step.dt_s / gyro_dt_s));
+      s.q_at_gyro = integrator_.step(s.q_at_gyro, omega, gyro_dt_s);
+      s.time_since_start_s += step.dt_s;
+    } else {
+      integrator_.set_previous_rate(Vec3(gyro_rad_s + correction));
+    }
+    const bool was_clipped = clip_.active();
+    const ClipBridgeUpdate bridged = clip_.update(gyro_rad_s, gyro_dt_s, step.gyro_clipped_axes, q_before, s.q_at_gyro);
+    if (was_clipped || step.gyro_clipped_axes != 0) s.q_at_gyro = bridged.q_inertial_body;
+    s.q_world_body = s.q_at_gyro;
   }
   if (in_startup) status_ |= kStatusInitializing;
 }

@@ -62,6 +62,8 @@ void fields(V& v, fusion::ButterworthState<N>& s) {
   v("s2", s.s2);
   v("samples", s.samples);
   v("elapsed_s", s.elapsed_s);
+  v("steady_s1", s.steady_s1);
+  v("steady_s2", s.steady_s2);
 }
 
 template <class V>
@@ -148,6 +150,9 @@ void fields(V& v, fusion::LayeredState& s) {
 template <class V>
 void fields(V& v, fusion::ComplementaryState& s) {
   v("q_world_body", s.q_world_body);
+  v("q_at_gyro", s.q_at_gyro);
+  v("gyro_elapsed_s", s.gyro_elapsed_s);
+  v("clip", s.clip);
   v("integral_rad_s", s.integral_rad_s);
   v("accel_world_lp_m_s2", s.accel_world_lp_m_s2);
   v("has_accel_lp", s.has_accel_lp);

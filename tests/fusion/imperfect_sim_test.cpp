@@ -188,12 +188,16 @@ TEST(ImperfectSimulation, LayeredErrorStaysWithinTwentyPercentOfTheCleanTrial) {
     if (c.gyro_saturated > 0) {
       // What the gyro did not see above its rail is seen only by gravity and the field: the bridge
       // laid along the path, the catch-up and the guess inside open clips bring the error down
-      // from 6.98° (9D) and 4.08° (6D) with none of them to 1.29° and 0.94°. Without the guess
+      // from 6.98° (9D) and 4.08° (6D) with none of them to 1.37° and 1.00°. Without the guess
       // 2.39° and 1.68°: during a clip (15 % of the rows here) the estimate lagged by what the
       // rail hides until the clip closed (5.2° RMS on those rows); with the guess added to the
       // published orientation only, 1.53° and 1.12° (2.4° on the clipped rows, 1.3° on the rest:
       // the readings during the clip corrected an orientation that lacked the whole excess, and
-      // the tilt low-pass kept that); with the guess in the inertial path, as now, 2.0° and 1.1°.
+      // the tilt low-pass kept that); with the guess in the inertial path, as now, 1.29° and 0.94°
+      // (2.0° on the clipped rows), 1.37° and 1.00° since the low-pass passes a change of its
+      // coefficients without a transient (butterworth_lowpass.hpp: the old switch into the
+      // catch-up made the low-pass forget part of what it held, which helped here, and the
+      // jittered trial loses 0.03°).
       // With the heading catching up at 5 s instead of 1 s, 2.78° in 9D; with the bridge laid at
       // the clip's end, 4.0° and 2.6°. Still about twice the clean trial's: a perfect guess and
       // bridge (the clean trial's readings laid in their place) leave 0.93° and 0.94° on those
@@ -202,7 +206,19 @@ TEST(ImperfectSimulation, LayeredErrorStaysWithinTwentyPercentOfTheCleanTrial) {
       EXPECT_LE(l9, 1.45);
       EXPECT_LE(l6, 1.08);
       EXPECT_LT(l9, c9);
+      // The complementary filter bridges and guesses the same way: 7.74° and 4.44° without,
+      // 2.82° and 1.21° with.
+      EXPECT_LE(c9, 3.2);
+      EXPECT_LE(c6, 1.45);
       continue;
+    }
+    if (c.gyro_held > 0) {
+      // The complementary filter integrates a new gyro reading over the time since the last one
+      // and predicts the held rows from it: 3.88° and 2.41° when it integrated every row's
+      // repeat, 2.63° and 1.59° now (clean 1.37° and 0.84°; the layered filter's 6D does not
+      // notice the hold).
+      EXPECT_LE(c9, 3.0);
+      EXPECT_LE(c6, 1.9);
     }
     EXPECT_LE(l9, 1.2 * clean_9d);
     EXPECT_LE(l6, 1.2 * clean_6d);

@@ -39,6 +39,28 @@ TEST(ButterworthLowpass, PassesConstantsAndFollowsTheMeanAtFirst) {
   for (int i = 0; i < 1000; ++i) EXPECT_NEAR(c.update(x, dt, tau, k)(0), 5.0, 1e-9) << i;
 }
 
+TEST(ButterworthLowpass, NewCoefficientsPassAConstantUnchanged) {
+  // From τ = 3 s to 1 s and back at 100 Hz (a catch-up after a gyro clip): a constant input stays
+  // itself through both switches (moved as they were, the states made it 58 % of itself, then
+  // 233 %). A step just before the switch goes on settling as a step does: between the old and
+  // the new value, never beyond.
+  const double dt = 0.01;
+  const ButterworthCoefficients slow = butterworth_coefficients(3.0, dt), fast = butterworth_coefficients(1.0, dt);
+  ButterworthLowpass<1> lp;
+  Eigen::Matrix<double, 1, 1> x;
+  x << 9.8;
+  for (int i = 0; i < 1000; ++i) lp.update(x, dt, 3.0, slow);
+  for (int i = 0; i < 300; ++i) EXPECT_NEAR(lp.update(x, dt, 3.0, fast)(0), 9.8, 1e-9) << i;
+  for (int i = 0; i < 300; ++i) EXPECT_NEAR(lp.update(x, dt, 3.0, slow)(0), 9.8, 1e-9) << i;
+  x << 10.8;
+  for (int i = 0; i < 20; ++i) lp.update(x, dt, 3.0, slow);
+  for (int i = 0; i < 1000; ++i) {
+    const double y = lp.update(x, dt, 3.0, fast)(0);
+    EXPECT_GE(y, 9.8 - 1e-9) << i;
+    EXPECT_LE(y, 10.8 * 1.05) << i;  // a Butterworth step overshoots by 4.3 %
+  }
+}
+
 TEST(ButterworthLowpass, GainAtCutoffAndRollOff) {
   // |H(f)| = 1 / √(1 + (f/f_c)⁴) for a second-order Butterworth, f_c = √2 / (2π τ).
   const double tau = 1.0, dt = 0.001;

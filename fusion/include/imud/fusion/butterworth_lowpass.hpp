@@ -10,6 +10,15 @@
 // run in transposed direct form II (two state vectors). Start-up: for the first τ seconds the output
 // is the running mean of the inputs (a biquad started from a single sample would remember its noise);
 // after that the biquad takes over from the steady state of that mean.
+//
+// The coefficients may change from one step to the next (another interval, another time constant).
+// The two state vectors of this form hold, for a constant input x, (b1 + b2 − a1 − a2) x and
+// (b2 − a2) x, nearly +x and −x whatever the coefficients, their difference of the order of the
+// cutoff: switched as they are from τ = 3 s to 1 s at 100 Hz, a constant input came out at 58 %
+// of itself 0.6 s later and at 233 % 2.4 s after switching back, and a direction that had just
+// changed came out turned by several times its change. So when the coefficients change, the state
+// is moved by the difference of the two steady states at the current output: a constant passes the
+// switch unchanged, and what the state holds beyond the steady state (the recent change) is kept.
 
 #include <Eigen/Core>
 
@@ -19,6 +28,8 @@ namespace imud::fusion {
 
 struct ButterworthCoefficients {
   double b0 = 1.0, b1 = 0.0, b2 = 0.0, a1 = 0.0, a2 = 0.0;
+  /// The two states per unit of a constant input: b1 + b2 − a1 − a2 and b2 − a2.
+  double steady_s1 = 0.0, steady_s2 = 0.0;
 };
 
 /// Coefficients for time constant tau_s > 0 at step dt_s > 0.
@@ -34,6 +45,8 @@ inline ButterworthCoefficients butterworth_coefficients(double tau_s, double dt_
   k.b2 = k.b0;
   k.a1 = 2.0 * (c * c - 1.0) / d;
   k.a2 = (c * c - kSqrt2 * c + 1.0) / d;
+  k.steady_s1 = k.b1 + k.b2 - k.a1 - k.a2;
+  k.steady_s2 = k.b2 - k.a2;
   return k;
 }
 
@@ -47,6 +60,8 @@ struct ButterworthState {
   Vec s2 = Vec::Zero();
   unsigned long samples = 0;  // inputs averaged so far in the running-mean phase
   double elapsed_s = 0.0;     // time covered by those inputs
+  double steady_s1 = 0.0;     // of the coefficients the biquad ran with last (ButterworthCoefficients)
+  double steady_s2 = 0.0;
 };
 
 template <int N>
@@ -66,10 +81,19 @@ class ButterworthLowpass {
       s_.output += (x - s_.output) / static_cast<double>(s_.samples);
       if (s_.elapsed_s >= tau_s) {
         // Steady state of the biquad for a constant input equal to the mean (its DC gain is 1).
-        s_.s2 = (k.b2 - k.a2) * s_.output;
-        s_.s1 = (k.b1 + k.b2 - k.a1 - k.a2) * s_.output;
+        s_.s2 = k.steady_s2 * s_.output;
+        s_.s1 = k.steady_s1 * s_.output;
+        s_.steady_s1 = k.steady_s1;
+        s_.steady_s2 = k.steady_s2;
       }
       return s_.output;
+    }
+    if (k.steady_s1 != s_.steady_s1 || k.steady_s2 != s_.steady_s2) {
+      // New coefficients: the state moves from the old steady state to the new one at the output.
+      s_.s1 += (k.steady_s1 - s_.steady_s1) * s_.output;
+      s_.s2 += (k.steady_s2 - s_.steady_s2) * s_.output;
+      s_.steady_s1 = k.steady_s1;
+      s_.steady_s2 = k.steady_s2;
     }
     s_.output = k.b0 * x + s_.s1;
     s_.s1 = k.b1 * x - k.a1 * s_.output + s_.s2;

@@ -19,7 +19,15 @@
 // Magnetometer rate: a reading corrects heading for the whole time since the previous reading (not
 // for one gyro step), so the heading time constant is 1 / mag_gain_per_s in seconds whether the
 // field comes with every sample or with one in ten (as x-IMU3 and many MEMS parts send it).
+// Held gyro rows (a slower gyro written out at the row rate): the state stays at the last new
+// reading, turned only by the corrections, and the published orientation is predicted from it
+// with that reading's rate; the next new reading is integrated over the whole time since the last
+// (integrating each row's repeat instead lags the motion by a row: on the simulator's wobble with
+// the gyro new every second row, 9D 3.9° against 1.4° with every row new).
+// Clipped gyro axes: the rotation the rail hid is bridged and guessed as in the layered filter
+// (clip_bridge.hpp).
 
+#include "imud/fusion/clip_bridge.hpp"
 #include "imud/fusion/filter.hpp"
 #include "imud/fusion/integrators.hpp"
 
@@ -65,7 +73,10 @@ struct ComplementaryParams {
 
 /// The complete state, inspectable and restorable (tests, checkpoints).
 struct ComplementaryState {
-  Quat q_world_body = Quat::Identity();
+  Quat q_world_body = Quat::Identity();  // published: predicted to this row on a held gyro row
+  Quat q_at_gyro = Quat::Identity();     // at the last new gyro reading, with the corrections since
+  double gyro_elapsed_s = 0.0;           // since the last new gyro reading
+  ClipBridgeState clip;                  // the clip bridge's
   Vec3 integral_rad_s = Vec3::Zero();    // b_I, added to the rate
   Vec3 accel_world_lp_m_s2 = Vec3::Zero();  // low-passed accelerometer in the world frame
   bool has_accel_lp = false;
@@ -103,8 +114,17 @@ class ComplementaryFilter final : public OrientationFilter {
   std::uint32_t status() const override { return status_; }
 
   const ComplementaryParams& params() const { return params_; }
-  const ComplementaryState& state() const { return state_; }
-  void set_state(const ComplementaryState& state) { state_ = state; }
+  /// Everything the filter remembers (a copy: the clip bridge's state is gathered from it).
+  ComplementaryState state() const {
+    ComplementaryState s = state_;
+    s.clip = clip_.state();
+    return s;
+  }
+  void set_state(const ComplementaryState& state) {
+    state_ = state;
+    clip_.set_state(state.clip);
+    state_.clip = {};
+  }
 
  private:
   /// Heading error about world z [rad-ish: sin of the angle], 0 when the field is not used.
@@ -126,7 +146,8 @@ class ComplementaryFilter final : public OrientationFilter {
   double sin_dip_low_ = -1.0;
   double sin_dip_high_ = 1.0;
 
-  ComplementaryState state_;
+  ComplementaryState state_;  // its `clip` stays empty: the bridge below holds that part
+  ClipBridge clip_;
   Integrator integrator_;
   std::uint32_t status_ = 0;
 };
