@@ -38,7 +38,7 @@ struct FuseOptions {
   std::string output;
   std::string filter = "layered";
   std::string init = "auto";
-  std::string integrator = "coning";
+  std::string integrator = std::string(fusion::integrator_name(fusion::TrackerConfig{}.integrator));
   std::string remap = "identity";
   std::string mounting;                   // empty: identity (mounting.hpp's text forms)
   std::optional<double> declination_deg;  // east positive; the estimates' heading is then true

@@ -207,18 +207,18 @@ TEST(ImperfectSimulation, LayeredErrorStaysWithinTwentyPercentOfTheCleanTrial) {
       EXPECT_LE(l6, 1.08);
       EXPECT_LT(l9, c9);
       // The complementary filter bridges and guesses the same way: 7.74° and 4.44° without,
-      // 2.82° and 1.21° with.
-      EXPECT_LE(c9, 3.2);
-      EXPECT_LE(c6, 1.45);
+      // 2.82° and 1.21° with (coning integrator), 2.50° and 0.89° with the exponential default.
+      EXPECT_LE(c9, 2.9);
+      EXPECT_LE(c6, 1.05);
       continue;
     }
     if (c.gyro_held > 0) {
       // The complementary filter integrates a new gyro reading over the time since the last one
       // and predicts the held rows from it: 3.88° and 2.41° when it integrated every row's
-      // repeat, 2.63° and 1.59° now (clean 1.37° and 0.84°; the layered filter's 6D does not
-      // notice the hold).
-      EXPECT_LE(c9, 3.0);
-      EXPECT_LE(c6, 1.9);
+      // repeat, 2.63° and 1.59° with that (coning integrator; clean 1.37° and 0.84°), 0.98° and
+      // 0.36° with the exponential default (clean 0.67° and 0.29°).
+      EXPECT_LE(c9, 1.2);
+      EXPECT_LE(c6, 0.45);
     }
     EXPECT_LE(l9, 1.2 * clean_9d);
     EXPECT_LE(l6, 1.2 * clean_6d);

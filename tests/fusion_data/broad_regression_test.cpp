@@ -116,7 +116,8 @@ TEST(BroadRegression, SlowRotationTrial02) {
   TrackerConfig complementary;
   complementary.filter = "complementary";
   const Scores s = score(*trial, run_tracker(*trial, complementary));
-  // At the time of writing: 1.149 / 1.018 / 0.535 (the full trial, as in the BROAD table).
+  // At the time of writing: 1.08 / 0.99 / 0.42 (the full trial, as in the BROAD table; 1.149 /
+  // 1.018 / 0.535 with the coning integrator, the default before the exponential).
   EXPECT_LT(s.total_deg, 1.3);
   EXPECT_LT(s.heading_deg, 1.15);
   EXPECT_LT(s.inclination_deg, 0.6);
@@ -133,7 +134,8 @@ TEST(BroadRegression, FastTranslationTrial16WithAccelRejection) {
   const Scores s = score(*trial, run_tracker(*trial, config, 80'000'000'000));
   std::printf("trial 16 (to 80 s, rejection 5 m/s^2): total %.3f heading %.3f inclination %.3f deg\n",
               s.total_deg, s.heading_deg, s.inclination_deg);
-  // At the time of writing: 1.403 / 0.665 / 1.236.
+  // At the time of writing: 1.207 / 0.582 / 1.057 (1.403 / 0.665 / 1.236 with the coning
+  // integrator).
   EXPECT_LT(s.total_deg, 1.6);
   EXPECT_LT(s.heading_deg, 0.8);
   EXPECT_LT(s.inclination_deg, 1.4);

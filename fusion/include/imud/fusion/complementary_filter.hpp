@@ -23,7 +23,8 @@
 // reading, turned only by the corrections, and the published orientation is predicted from it
 // with that reading's rate; the next new reading is integrated over the whole time since the last
 // (integrating each row's repeat instead lags the motion by a row: on the simulator's wobble with
-// the gyro new every second row, 9D 3.9° against 1.4° with every row new).
+// the gyro new every second row and the accelerometer and magnetometer every fourth, 9D 3.88°
+// against 2.63° this way, with the coning integrator; 0.98° with the exponential, clean 0.67°).
 // Clipped gyro axes: the rotation the rail hid is bridged and guessed as in the layered filter
 // (clip_bridge.hpp).
 

@@ -52,9 +52,16 @@ struct TrackerConfig {
   ComplementaryParams complementary;
   /// Parameters of the layered filter (its integrator is taken from `integrator` below).
   LayeredParams layered;
-  /// Strapdown method of every filter; default coning (see integrators.hpp). The layered filter
-  /// uses it only with rates_are_interval_means off (it reads gyro samples as interval means).
-  IntegratorKind integrator = IntegratorKind::coning;
+  /// Strapdown method of every filter (see integrators.hpp). Default exponential: a MEMS gyro's
+  /// reading is its mean rate over the interval that ends at it (the output of its decimation
+  /// filter), for which one exponential step ω Δt is exact about a fixed axis; coning reads the
+  /// samples as instantaneous rates at both ends of the step, half a step late for such a gyro.
+  /// The complementary filter on BROAD (mean of the nine trials, 9D total / inclination): coning
+  /// 2.51° / 0.84°, exponential 2.23° / 0.60° (better on eight trials); on the simulated wobble
+  /// (interval means, 100 Hz) 1.37° / 0.84° against 0.67° / 0.29°. The layered filter uses it only
+  /// with rates_are_interval_means off (it reads gyro samples as interval means itself; with
+  /// instantaneous samples, choose coning).
+  IntegratorKind integrator = IntegratorKind::exponential;
   /// Magnetometer and accelerometer calibration, in sensor axes, before the mounting; default none.
   SensorCalibration calibration;
   /// Body axes from sensor axes, a signed permutation (see axis_remap.hpp); default identity.
