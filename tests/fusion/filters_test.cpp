@@ -2,6 +2,7 @@
 #include "analytic_motion.hpp"
 
 #include "imud/fusion/complementary_filter.hpp"
+#include "imud/fusion/gyro_filter.hpp"
 #include "imud/fusion/metrics.hpp"
 #include "imud/fusion/tracker.hpp"
 
@@ -118,6 +119,33 @@ TEST(GyroFilter, WithoutRestTheBiasDrifts) {
                           200.0, 20.0, 0.0);
   EXPECT_GT(st.final_error_deg, 5.0);
   EXPECT_EQ(t.counters().rest_samples, 0u);
+}
+
+TEST(GyroFilter, AHeldRowWaitsForTheNextNewReading) {
+  // A gyro read every second row (the row repeats its reading between): each new reading is the
+  // mean rate over the two rows since the last one, so about one axis the angle after it is the
+  // sum of reading × 2 dt. The held row between is predicted from the last reading. Integrating
+  // each row's repeat instead puts every reading a row late.
+  GyroFilter f(IntegratorKind::exponential);
+  f.initialize(Quat::Identity());
+  constexpr double kDt = 0.01;
+  double angle_rad = 0.0, omega_rad_s = 0.0;
+  int last_new_row = 0;
+  for (int row = 1; row <= 200; ++row) {
+    FilterStep step;
+    step.dt_s = kDt;
+    step.gyro_held = row % 2 == 0;
+    if (!step.gyro_held) {
+      omega_rad_s = 3.0 * std::sin(0.05 * row);  // a new reading, over the rows since the last
+      angle_rad += omega_rad_s * (row - last_new_row) * kDt;
+      last_new_row = row;
+    }
+    step.omega_body_rad_s = Vec3(0.0, 0.0, omega_rad_s);
+    f.update(step);
+    const double expected_rad = step.gyro_held ? angle_rad + omega_rad_s * kDt : angle_rad;
+    const double got_rad = 2.0 * std::atan2(f.q_world_body().z(), f.q_world_body().w());
+    ASSERT_NEAR(std::remainder(got_rad - expected_rad, 2.0 * std::numbers::pi), 0.0, 1e-9) << "row " << row;
+  }
 }
 
 TEST(ComplementaryFilter, TracksMotionWithBiasAndNoise9D) {

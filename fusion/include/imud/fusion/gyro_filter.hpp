@@ -4,6 +4,7 @@
 
 #include "imud/fusion/filter.hpp"
 #include "imud/fusion/integrators.hpp"
+#include "imud/fusion/rotation.hpp"
 
 namespace imud::fusion {
 
@@ -14,20 +15,37 @@ class GyroFilter final : public OrientationFilter {
   std::string_view name() const override { return "gyro"; }
   void initialize(const Quat& q_world_body) override {
     q_world_body_ = q_world_body.normalized();
+    q_at_gyro_ = q_world_body_;
+    gyro_elapsed_s_ = 0.0;
     integrator_.reset();
   }
+  /// A held row (no new reading) is predicted from the last new reading with its rate; the next
+  /// new reading is integrated over the whole time since the last one.
   void update(const FilterStep& step) override {
-    if (step.dt_s > 0.0)
-      q_world_body_ = integrator_.step(q_world_body_, step.omega_body_rad_s, step.dt_s);
+    gyro_elapsed_s_ += step.dt_s;
+    if (step.gyro_held) {
+      q_world_body_ = (q_at_gyro_ * exp_rotation_vector(step.omega_body_rad_s * gyro_elapsed_s_)).normalized();
+      return;
+    }
+    if (gyro_elapsed_s_ > 0.0)
+      q_at_gyro_ = integrator_.step(q_at_gyro_, step.omega_body_rad_s, gyro_elapsed_s_);
     else
       integrator_.set_previous_rate(step.omega_body_rad_s);
+    gyro_elapsed_s_ = 0.0;
+    q_world_body_ = q_at_gyro_;
   }
   const Quat& q_world_body() const override { return q_world_body_; }
-  void restart_after_gap() override { integrator_.reset(); }
+  void restart_after_gap() override {
+    integrator_.reset();
+    q_at_gyro_ = q_world_body_;
+    gyro_elapsed_s_ = 0.0;
+  }
 
  private:
   Integrator integrator_;
-  Quat q_world_body_ = Quat::Identity();
+  Quat q_world_body_ = Quat::Identity();  // published (predicted on a held row)
+  Quat q_at_gyro_ = Quat::Identity();     // at the last new reading
+  double gyro_elapsed_s_ = 0.0;           // since the last new reading
 };
 
 }  // namespace imud::fusion
