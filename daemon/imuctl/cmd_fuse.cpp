@@ -205,10 +205,11 @@ int run_fuse(const FuseOptions& o) {
               static_cast<unsigned long long>(c.dropped_implausible_gyro),
               static_cast<unsigned long long>(c.dropped_duplicate_time),
               static_cast<unsigned long long>(c.dropped_backward_time));
-  std::printf("handled: gaps %llu, accel nonfinite %llu, mag nonfinite %llu, saturated "
+  std::printf("handled: gaps %llu, long steps %llu, accel nonfinite %llu, mag nonfinite %llu, saturated "
               "gyro/accel/mag %llu/%llu/%llu, held gyro/accel/mag %llu/%llu/%llu, accel rejected %llu, "
               "mag disturbed %llu, rest %llu\n",
-              static_cast<unsigned long long>(c.gaps), static_cast<unsigned long long>(c.accel_nonfinite),
+              static_cast<unsigned long long>(c.gaps), static_cast<unsigned long long>(c.long_steps),
+              static_cast<unsigned long long>(c.accel_nonfinite),
               static_cast<unsigned long long>(c.mag_nonfinite),
               static_cast<unsigned long long>(c.gyro_saturated),
               static_cast<unsigned long long>(c.accel_saturated),

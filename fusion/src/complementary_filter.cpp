@@ -113,7 +113,9 @@ void ComplementaryFilter::update(const FilterStep& step) {
   bool accel_used = false;
   // An accelerometer reading stands for the time since the previous one, as a field reading does
   // below: a slower accelerometer (held rows) low-passes and corrects per second, not per row.
-  s.since_accel_s += step.dt_s;
+  // After lost rows (a long step) this row's readings stand for one nominal interval.
+  const double reading_dt_s = step.long_step ? step.reading_dt_s : step.dt_s;
+  s.since_accel_s += reading_dt_s;
   double accel_scale = 1.0;
   double accel_interval_s = step.dt_s;
   if (step.accel_m_s2) {
@@ -170,7 +172,7 @@ void ComplementaryFilter::update(const FilterStep& step) {
   // step, its heading correction is scaled by that time over dt (1 when every sample has a
   // reading), so the heading converges at mag_gain_per_s per second whatever the field's rate. At
   // most the whole error in one step, however long the field was away.
-  s.since_mag_s += step.dt_s;
+  s.since_mag_s += reading_dt_s;
   double error_heading = 0.0;
   double heading_scale = 1.0;
   if (step.mag_uT) {
@@ -226,11 +228,20 @@ void ComplementaryFilter::update(const FilterStep& step) {
       // row is new).
       const Vec3 omega = step.dt_s == gyro_dt_s ? Vec3(gyro_rad_s + correction)
                                                 : Vec3(gyro_rad_s + correction * (step.dt_s / gyro_dt_s));
-      s.q_at_gyro = integrator_.step(s.q_at_gyro, omega, gyro_dt_s);
+      if (step.long_step && s.has_last_gyro) {
+        // Rows lost: the mean of the readings at the step's two ends.
+        s.q_at_gyro = (s.q_at_gyro * exp_rotation_vector(gyro_dt_s * (omega + 0.5 * (s.last_gyro_rad_s - gyro_rad_s))))
+                          .normalized();
+        integrator_.set_previous_rate(omega);
+      } else {
+        s.q_at_gyro = integrator_.step(s.q_at_gyro, omega, gyro_dt_s);
+      }
       s.time_since_start_s += step.dt_s;
     } else {
       integrator_.set_previous_rate(Vec3(gyro_rad_s + correction));
     }
+    s.last_gyro_rad_s = gyro_rad_s;
+    s.has_last_gyro = true;
     const bool was_clipped = clip_.active();
     const ClipBridgeUpdate bridged = clip_.update(gyro_rad_s, gyro_dt_s, step.gyro_clipped_axes, q_before, s.q_at_gyro);
     if (was_clipped || step.gyro_clipped_axes != 0) s.q_at_gyro = bridged.q_inertial_body;

@@ -107,6 +107,14 @@ GuardVerdict InputGuard::check(const ImuSample& s, TrackerCounters& counters) {
       ++counters.gaps;
     } else {
       v.dt_s = static_cast<double>(step_ns) * 1e-9;
+      v.reading_dt_s = v.dt_s;
+      const auto nominal_ns = nominal_.interval_ns();
+      if (nominal_ns && *nominal_ns > 0 && *nominal_ns <= kInt64Max / kGapIntervals &&
+          step_ns > *nominal_ns * kGapIntervals) {
+        v.long_step = true;
+        v.reading_dt_s = static_cast<double>(*nominal_ns) * 1e-9;
+        ++counters.long_steps;
+      }
     }
     nominal_.add_step(step_ns);
   } else {

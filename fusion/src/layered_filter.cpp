@@ -82,7 +82,7 @@ void LayeredFilter::start_catch_up() {
   catching_up_ = true;
 }
 
-void LayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held) {
+void LayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, bool long_step) {
   gyro_elapsed_s_ += row_dt_s;
   if (held) {
     // Between readings: the last rate, from the last reading (the state stays there).
@@ -99,7 +99,12 @@ void LayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held) {
     q_inertial_at_gyro_ = q_inertial_body_;
     return;
   }
-  if (dt_s > 0.0) {
+  if (dt_s > 0.0 && long_step && has_previous_omega_) {
+    // Rows lost: this reading is the mean over its own interval only, not over the step. The rate
+    // is bridged by the mean of the readings at the step's two ends (no coning term: the two
+    // intervals it is for are not adjacent).
+    q_inertial_body_ = q_inertial_body_ * exp_rotation_vector((0.5 * dt_s) * (previous_omega_rad_s_ + omega));
+  } else if (dt_s > 0.0) {
     Vec3 rotvec_rad = omega * dt_s;
     // Coning: the previous interval's rotation about another axis does not commute with this one.
     if (has_previous_omega_) rotvec_rad += (dt_s * dt_s / 12.0) * previous_omega_rad_s_.cross(omega);
@@ -364,7 +369,7 @@ void LayeredFilter::update(const FilterStep& step) {
   const Vec3 omega_rad_s = step.omega_body_rad_s - bias_.bias_rad_s();
   const double gyro_span_s = gyro_elapsed_s_ + dt;  // the time the gyro reading covers
   const Quat q_before_step = q_inertial_at_gyro_;  // at the previous new gyro reading
-  propagate(omega_rad_s, dt, step.gyro_held);
+  propagate(omega_rad_s, dt, step.gyro_held, step.long_step);
   uncertainty_.propagate(dt);
   // A clip: while it is open the inertial layer turns by the bridge's guess of what the rail hides
   // as well as by the readings; when the clip closes the rotation the rail hid is measured
@@ -389,8 +394,10 @@ void LayeredFilter::update(const FilterStep& step) {
   // hold in seconds.
   const Vec3* accel_in = step.accel_m_s2;
   const Vec3* mag_in = step.mag_uT;
-  accel_elapsed_s_ += dt;
-  mag_elapsed_s_ += dt;
+  // After lost rows (a long step) this row's readings stand for one nominal interval.
+  const double reading_dt_s = step.long_step ? step.reading_dt_s : dt;
+  accel_elapsed_s_ += reading_dt_s;
+  mag_elapsed_s_ += reading_dt_s;
   const double accel_span_s = accel_elapsed_s_;
   const double mag_span_s = mag_elapsed_s_;
   if (accel_in) {

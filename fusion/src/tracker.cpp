@@ -183,6 +183,8 @@ std::optional<Estimate> Tracker::update(const ImuSample& raw) {
 
   FilterStep step;
   step.dt_s = v.dt_s;
+  step.long_step = v.long_step;
+  step.reading_dt_s = v.reading_dt_s;
   step.omega_body_rad_s = s.gyro_rad_s - bias_.bias_rad_s();
   step.accel_m_s2 = accel;
   step.mag_uT = mag;

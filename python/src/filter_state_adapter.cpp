@@ -152,6 +152,8 @@ void fields(V& v, fusion::ComplementaryState& s) {
   v("q_world_body", s.q_world_body);
   v("q_at_gyro", s.q_at_gyro);
   v("gyro_elapsed_s", s.gyro_elapsed_s);
+  v("last_gyro_rad_s", s.last_gyro_rad_s);
+  v("has_last_gyro", s.has_last_gyro);
   v("clip", s.clip);
   v("integral_rad_s", s.integral_rad_s);
   v("accel_world_lp_m_s2", s.accel_world_lp_m_s2);

@@ -94,6 +94,7 @@ py::dict counters_dict(const fusion::TrackerCounters& c) {
   d["accel_implausible"] = c.accel_implausible;
   d["mag_implausible"] = c.mag_implausible;
   d["gaps"] = c.gaps;
+  d["long_steps"] = c.long_steps;
   d["gyro_held"] = c.gyro_held;
   d["accel_held"] = c.accel_held;
   d["mag_held"] = c.mag_held;

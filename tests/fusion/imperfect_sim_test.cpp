@@ -44,16 +44,29 @@ constexpr std::int64_t kDuration_ns = 130'000'000'000;
 struct Trial {
   const char* name;
   const char* imu_keys;  // appended to [imu] and its sensor tables
+  bool rows_lost = false;  // the rows of 0.10–0.19 s are dropped every 5 s (lost_row())
 };
 
-// Clipping at 3 rad/s; holds as on the held-out logger (gyro ~50 Hz, accelerometer ~25 Hz in
-// 100 Hz rows); jitter of 1.5 ms σ at a 10 ms row interval; 5 % of rows written twice.
+/// Rows a logger lost: from 10 s on, every 5 s, the next 10 to 19 rows (a fixed pseudo-random
+/// length per burst), as the held-out logger's gaps of up to 0.19 s.
+bool lost_row(std::int64_t timestamp_ns) {
+  const std::int64_t row = (timestamp_ns + 5'000'000) / 10'000'000;  // 100 Hz rows
+  if (row < 1000) return false;
+  const std::int64_t burst = row / 500, into = row % 500;
+  const std::int64_t length = 10 + (burst * 7919) % 10;
+  return into < length;
+}
+
+// Clipping at 5 rad/s; holds as on the held-out logger (gyro ~50 Hz, accelerometer ~25 Hz in
+// 100 Hz rows); jitter of 1.5 ms σ at a 10 ms row interval; 5 % of rows written twice; bursts of
+// lost rows (dropped by this test, lost_row()).
 constexpr Trial kTrials[] = {
     {"clean", ""},
     {"gyro clipped at 5 rad/s", "[imu.gyro]\nrange = 5.0\n"},
     {"held (gyro 1/2, accel 1/4, mag 1/4)", "[imu.gyro]\nhold = 2\n[imu.accel]\nhold = 4\n[imu.mag]\nhold = 4\n"},
     {"timing jitter 1.5 ms", "timestamp_jitter = 0.0015\n"},
     {"duplicated rows 5 %", "duplicate_rows = 0.05\n"},
+    {"rows lost 0.10-0.19 s every 5 s", "", true},
 };
 
 struct Score {
@@ -84,6 +97,7 @@ double run(const Trial& trial, const std::string& filter, bool with_mag, Score* 
   Vec3 last_accel = Vec3::Zero();
   while (auto row = simulation.advance_to_next_imu_row()) {
     ImuSample& s = row->sample;
+    if (trial.rows_lost && lost_row(s.timestamp_ns)) continue;
     const double t_s = static_cast<double>(s.timestamp_ns) * 1e-9;
     // A swing: ±1.5 m/s² horizontal at 0.9 Hz in the world frame, seen in the body, added to each
     // new accelerometer reading (a held reading repeats the swing it was taken with).
@@ -172,12 +186,13 @@ TEST(ImperfectSimulation, LayeredErrorStaysWithinTwentyPercentOfTheCleanTrial) {
     std::printf("%-40s %10.3f %10.3f %10.3f %10.3f\n", trial.name, l9, l6, c9, c6);
     const TrackerCounters& c = score.counters;
     std::printf("  saturated rows %llu (gyro %llu), held rows %llu (gyro/accel/mag %llu/%llu/%llu), "
-                "duplicate time %llu\n",
+                "duplicate time %llu, long steps %llu\n",
                 static_cast<unsigned long long>(score.saturated_rows),
                 static_cast<unsigned long long>(c.gyro_saturated),
                 static_cast<unsigned long long>(score.held_rows), static_cast<unsigned long long>(c.gyro_held),
                 static_cast<unsigned long long>(c.accel_held), static_cast<unsigned long long>(c.mag_held),
-                static_cast<unsigned long long>(c.dropped_duplicate_time));
+                static_cast<unsigned long long>(c.dropped_duplicate_time),
+                static_cast<unsigned long long>(c.long_steps));
     if (std::string(trial.name) == "clean") {
       clean_9d = l9;
       clean_6d = l6;
@@ -210,6 +225,23 @@ TEST(ImperfectSimulation, LayeredErrorStaysWithinTwentyPercentOfTheCleanTrial) {
       // 2.82° and 1.21° with (coning integrator), 2.50° and 0.89° with the exponential default.
       EXPECT_LE(c9, 2.9);
       EXPECT_LE(c6, 1.05);
+      continue;
+    }
+    if (trial.rows_lost) {
+      // Each burst of lost rows is a long step (input_guard.hpp): its rotation is bridged by the
+      // mean of the readings at its ends, and the readings after it stand for one interval: 2.62°
+      // and 2.25° (complementary 2.56°, 2.45°). On the same wobble with other burst lengths
+      // (0.10–0.19 s every 5 s): as gaps (not integrated, the rule before) 40.8° and 11.6°
+      // (complementary 27.7°, 5.3°); integrated with the rate at their end and the readings
+      // standing for the whole step, 11.3° and 5.7°; as now, 2.36° and 1.85°. Still 4 times the
+      // clean trial: what the mean of two readings misses over up to 0.19 s of a 6 rad/s swing
+      // is corrected only by gravity and the field.
+      EXPECT_EQ(c.gaps, 0u);
+      EXPECT_GE(c.long_steps, 20u);
+      EXPECT_LE(l9, 3.0);
+      EXPECT_LE(l6, 2.6);
+      EXPECT_LE(c9, 3.0);
+      EXPECT_LE(c6, 2.8);
       continue;
     }
     if (c.gyro_held > 0) {

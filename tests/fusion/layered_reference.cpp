@@ -62,7 +62,7 @@ void ReferenceLayeredFilter::restart_after_gap() {
   gyro_elapsed_s_ = 0.0;
 }
 
-void ReferenceLayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held) {
+void ReferenceLayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, bool long_step) {
   gyro_elapsed_s_ += row_dt_s;
   if (held) {
     // A held row: the last rate from the last reading, as in the fast filter.
@@ -72,7 +72,10 @@ void ReferenceLayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool 
   const double dt_s = gyro_elapsed_s_;
   gyro_elapsed_s_ = 0.0;
   q_inertial_body_ = q_inertial_at_gyro_;
-  if (dt_s > 0.0) {
+  if (dt_s > 0.0 && long_step && has_previous_omega_) {
+    // Lost rows: the mean of the readings at both ends over the step, no coning.
+    q_inertial_body_ = (q_inertial_body_ * exp_exact(0.5 * dt_s * (previous_omega_rad_s_ + omega))).normalized();
+  } else if (dt_s > 0.0) {
     Vec3 rotvec_rad = omega * dt_s;
     if (has_previous_omega_) rotvec_rad += (dt_s * dt_s / 12.0) * previous_omega_rad_s_.cross(omega);
     // Obvious form: normalized after every product (the fast filter once per bias window).
@@ -201,7 +204,7 @@ void ReferenceLayeredFilter::update(const FilterStep& step) {
   const Vec3 omega = step.omega_body_rad_s - bias_.bias_rad_s();
   const double gyro_span_s = gyro_elapsed_s_ + dt;
   const Quat q_before_step = q_inertial_at_gyro_;
-  propagate(omega, dt, step.gyro_held);
+  propagate(omega, dt, step.gyro_held, step.long_step);
   if (!step.gyro_held) {
     const bool was_clipped = clip_bridge_.active();
     const ClipBridgeUpdate bridged =
@@ -216,8 +219,9 @@ void ReferenceLayeredFilter::update(const FilterStep& step) {
       catching_up_ = true;
     }
   }
-  accel_elapsed_s_ += dt;
-  mag_elapsed_s_ += dt;
+  const double reading_dt_s = step.long_step ? step.reading_dt_s : dt;  // after lost rows: one interval
+  accel_elapsed_s_ += reading_dt_s;
+  mag_elapsed_s_ += reading_dt_s;
   const double accel_span_s = accel_elapsed_s_;
   const double mag_span_s = mag_elapsed_s_;
   if (step.accel_m_s2) accel_elapsed_s_ = 0.0;

@@ -75,8 +75,18 @@ TEST(InputGuard, GapThresholdIsFiveNominalIntervalsAndAtLeastAFloor) {
   t = 0;
   for (int k = 0; k < 20; ++k, t += 1'000'000) fast.check(level_sample(t), counters);
   EXPECT_EQ(fast.gap_threshold_ns(), static_cast<std::int64_t>(kMinGap_s * 1e9));
-  EXPECT_FALSE(fast.check(level_sample(t + 60'000'000), counters).gap);
-  EXPECT_TRUE(fast.check(level_sample(t + 60'000'000 + 150'000'000), counters).gap);
+  // A 60 ms stall: integrated as a long step (rows lost), whose readings stand for one interval.
+  const GuardVerdict stall = fast.check(level_sample(t + 60'000'000), counters);
+  EXPECT_FALSE(stall.gap);
+  EXPECT_TRUE(stall.long_step);
+  EXPECT_DOUBLE_EQ(stall.dt_s, 0.061);
+  EXPECT_DOUBLE_EQ(stall.reading_dt_s, 0.001);
+  EXPECT_EQ(counters.long_steps, 1u);
+  // The next row one interval later is an ordinary step again; 300 ms later, a gap.
+  const GuardVerdict next = fast.check(level_sample(t + 61'000'000), counters);
+  EXPECT_FALSE(next.long_step);
+  EXPECT_DOUBLE_EQ(next.reading_dt_s, 0.001);
+  EXPECT_TRUE(fast.check(level_sample(t + 61'000'000 + 300'000'000), counters).gap);
 }
 
 TEST(InputGuard, ConfiguredGapThresholdOverridesAndIsRangeChecked) {

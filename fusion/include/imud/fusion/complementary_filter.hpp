@@ -77,6 +77,8 @@ struct ComplementaryState {
   Quat q_world_body = Quat::Identity();  // published: predicted to this row on a held gyro row
   Quat q_at_gyro = Quat::Identity();     // at the last new gyro reading, with the corrections since
   double gyro_elapsed_s = 0.0;           // since the last new gyro reading
+  Vec3 last_gyro_rad_s = Vec3::Zero();   // that reading (bias-corrected), for a long step
+  bool has_last_gyro = false;
   ClipBridgeState clip;                  // the clip bridge's
   Vec3 integral_rad_s = Vec3::Zero();    // b_I, added to the rate
   Vec3 accel_world_lp_m_s2 = Vec3::Zero();  // low-passed accelerometer in the world frame

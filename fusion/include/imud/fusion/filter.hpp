@@ -28,6 +28,11 @@ struct FilterStep {
   bool accel_held = false;
   /// Bit i: gyro axis i is at its rail; its rate is a lower bound.
   unsigned gyro_clipped_axes = 0;
+  /// Rows were lost before this one (InputGuard's long step): the rate over dt_s is bridged from the
+  /// last new gyro reading to this one, and the accelerometer and magnetometer readings stand for
+  /// reading_dt_s, not for the time lost.
+  bool long_step = false;
+  double reading_dt_s = 0.0;  // dt_s, or the nominal interval on a long step
 };
 
 class OrientationFilter {

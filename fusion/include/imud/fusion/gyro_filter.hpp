@@ -27,11 +27,15 @@ class GyroFilter final : public OrientationFilter {
       q_world_body_ = (q_at_gyro_ * exp_rotation_vector(step.omega_body_rad_s * gyro_elapsed_s_)).normalized();
       return;
     }
-    if (gyro_elapsed_s_ > 0.0)
+    if (gyro_elapsed_s_ > 0.0 && step.long_step && has_last_rate_)  // rows lost: the mean of both ends
+      q_at_gyro_ = (q_at_gyro_ * exp_rotation_vector((0.5 * gyro_elapsed_s_) * (last_rate_ + step.omega_body_rad_s))).normalized();
+    else if (gyro_elapsed_s_ > 0.0)
       q_at_gyro_ = integrator_.step(q_at_gyro_, step.omega_body_rad_s, gyro_elapsed_s_);
     else
       integrator_.set_previous_rate(step.omega_body_rad_s);
     gyro_elapsed_s_ = 0.0;
+    last_rate_ = step.omega_body_rad_s;
+    has_last_rate_ = true;
     q_world_body_ = q_at_gyro_;
   }
   const Quat& q_world_body() const override { return q_world_body_; }
@@ -46,6 +50,8 @@ class GyroFilter final : public OrientationFilter {
   Quat q_world_body_ = Quat::Identity();  // published (predicted on a held row)
   Quat q_at_gyro_ = Quat::Identity();     // at the last new reading
   double gyro_elapsed_s_ = 0.0;           // since the last new reading
+  Vec3 last_rate_ = Vec3::Zero();         // the last new reading
+  bool has_last_rate_ = false;
 };
 
 }  // namespace imud::fusion

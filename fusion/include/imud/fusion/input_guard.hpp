@@ -68,10 +68,14 @@ inline constexpr double kSlowSensorRepeatFraction = 0.5;
 inline constexpr int kRepeatWindow = 64;
 /// A step is a gap when it is longer than this many nominal intervals…
 inline constexpr int kGapIntervals = 5;
-/// …and longer than this [s]: a stretch this short is integrated with the rate at its end, as the
-/// motion in it is still that rate (and a gap's restart of the filters' fast start-up phase would
-/// do more harm than the step).
-inline constexpr double kMinGap_s = 0.1;
+/// …and longer than this [s]. A shorter one is a long step (rows lost, or a logger that paused):
+/// it is integrated with the mean of the rates read at its two ends, and the readings after it
+/// stand for one nominal interval, not for the time lost (GuardVerdict::long_step). Rows lost
+/// for 0.1–0.2 s every 5 s of the simulated swinging wobble (a held-out logger's gaps reach
+/// 0.19 s): layered 9D 40.8° with them as gaps (the rotation in them never integrated), 11.3°
+/// integrated with the rate at their end as one reading's interval, 2.4° as now (clean 0.67°).
+/// A gap's restart of the filters' fast start-up phase would do more harm than such a step.
+inline constexpr double kMinGap_s = 0.25;
 /// Before the stream has shown a step, a first step longer than this is a gap [s].
 inline constexpr double kFirstStepGap_s = 1.0;
 /// Range of a configured gap threshold [s]: (0, kMaxGapThreshold_s]. Above an hour no threshold
@@ -119,6 +123,11 @@ struct GuardVerdict {
   bool first = false;        // first accepted sample: nothing to integrate yet
   bool gap = false;          // the interval before it is not integrated
   double dt_s = 0.0;         // interval to integrate (0 when first or gap)
+  /// The step is longer than kGapIntervals nominal intervals but no gap (kMinGap_s): rows were
+  /// lost. Its rate is bridged from the last reading to this one; this row's readings stand for
+  /// reading_dt_s.
+  bool long_step = false;
+  double reading_dt_s = 0.0;  // the interval this row's readings stand for: dt_s, or the nominal one on a long step
   bool gyro_saturated = false;
   unsigned gyro_clipped_axes = 0;  // bit i: gyro axis i at its rail
   bool any_saturated = false;  // gyro, accelerometer or magnetometer at its range

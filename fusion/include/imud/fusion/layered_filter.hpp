@@ -268,7 +268,9 @@ class LayeredFilter final : public OrientationFilter {
   void update_coefficients(double dt_s);
   /// The inertial layer over one row of dt_s; a held gyro row predicts with the last reading's rate
   /// from the last reading, and the next new reading is integrated over the whole time since it.
-  void propagate(const Vec3& omega_body_rad_s, double dt_s, bool held);
+  /// After lost rows (long_step) the new reading is integrated over the step with the mean of it and
+  /// the last reading.
+  void propagate(const Vec3& omega_body_rad_s, double dt_s, bool held, bool long_step);
   /// After a gyro clip: what the bridge missed is an orientation error the gyro cannot see, so for
   /// accel_tau_s seconds the tilt low-pass runs with kCatchUpTauFraction of its time constant and
   /// the heading correction with heading_catch_up_tau_s().

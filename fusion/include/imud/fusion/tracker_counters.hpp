@@ -22,6 +22,7 @@ struct TrackerCounters {
   std::uint64_t accel_implausible = 0;    // beyond kImplausibleAccelMS2: treated as absent
   std::uint64_t mag_implausible = 0;      // beyond kImplausibleMagUT: treated as absent
   std::uint64_t gaps = 0;                 // steps longer than the gap threshold: not integrated
+  std::uint64_t long_steps = 0;           // rows lost but no gap: bridged (InputGuard's long step)
   std::uint64_t gyro_saturated = 0;       // a gyro axis at its rail: integrated as measured, flagged
   std::uint64_t gyro_held = 0;            // gyro equal to its previous reading: no new reading
   std::uint64_t accel_held = 0;           // accelerometer equal to its previous reading: absent
