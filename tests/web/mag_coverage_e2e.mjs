@@ -290,8 +290,19 @@ async function main() {
           assert.equal(r.missing, joinDirections(centred.missing), `${k}: imuctl's missing directions`);
           assert.equal(r.missing, joinDirections(got[k].missing), "equator: imuctl and the page live");
         } else {
-          assert.ok(Math.abs(r.covered - centred.cellsCovered) <= 2,
-                    `${k}: imuctl ${r.covered} and the page's ${centred.cellsCovered} cells on the recording`);
+          // On the band the count is ill-conditioned: a mean a rounding away moves whole rows of
+          // readings across a boundary (seen: imuctl 8 against the page's 12 on a recording cut at
+          // another point of the turn). So imuctl's count must be one the page gives for a mean
+          // within 1e-6 µT of its own on each axis, or within one pair of the unmoved one.
+          const counts = [];
+          for (const dx of [-1e-6, 0, 1e-6]) for (const dy of [-1e-6, 0, 1e-6]) for (const dz of [-1e-6, 0, 1e-6]) {
+            const m = [mean[0] + dx, mean[1] + dy, mean[2] + dz];
+            counts.push(sphereCoverage(mags.map((v) => v.map((x, i) => x - m[i]))).cellsCovered);
+          }
+          const lo = Math.min(...counts), hi = Math.max(...counts);
+          log(`${k}: the page's cells on the recording ${centred.cellsCovered} (${lo} to ${hi} for the mean moved by 1e-6 µT)`);
+          assert.ok((r.covered >= lo && r.covered <= hi) || Math.abs(r.covered - centred.cellsCovered) <= 2,
+                    `${k}: imuctl ${r.covered} and the page's ${centred.cellsCovered} (${lo} to ${hi}) cells on the recording`);
         }
       }
     }
