@@ -54,10 +54,11 @@ ClipBridgeUpdate ClipBridge::update(const Vec3& omega, double dt_s, unsigned cli
   // Laid along the path when it was kept whole (lay() rewrote its end); else at once, here.
   Quat q = path_whole ? s_.path.back().q_inertial_body : q_after;
   if (!path_whole && !at_once_rad.isZero()) q = q * exp_rotation_vector(at_once_rad);
-  // What the guess of the clips still open adds over this reading.
-  const Vec3 predicted_rad = predicted_missed_rad();
+  // What the guess of the clips still open adds over this reading (none open: nothing to do, the
+  // common case on every reading).
   Vec3 guess_rad = Vec3::Zero();
-  for (int i = 0; i < 3; ++i) {
+  const Vec3 predicted_rad = active() ? predicted_missed_rad() : Vec3::Zero();
+  for (int i = 0; i < 3 && active(); ++i) {
     if (s_.axes[i].phase == Phase::free) continue;
     guess_rad(i) = predicted_rad(i) - s_.axes[i].guessed_rad;
     s_.axes[i].guessed_rad = predicted_rad(i);

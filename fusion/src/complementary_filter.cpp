@@ -114,7 +114,7 @@ void ComplementaryFilter::update(const FilterStep& step) {
   // An accelerometer reading stands for the time since the previous one, as a field reading does
   // below: a slower accelerometer (held rows) low-passes and corrects per second, not per row.
   // After lost rows (a long step) this row's readings stand for one nominal interval.
-  const double reading_dt_s = step.long_step ? step.reading_dt_s : step.dt_s;
+  const double reading_dt_s = step.readings_dt_s();
   s.since_accel_s += reading_dt_s;
   double accel_scale = 1.0;
   double accel_interval_s = step.dt_s;

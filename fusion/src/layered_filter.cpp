@@ -395,9 +395,8 @@ void LayeredFilter::update(const FilterStep& step) {
   const Vec3* accel_in = step.accel_m_s2;
   const Vec3* mag_in = step.mag_uT;
   // After lost rows (a long step) this row's readings stand for one nominal interval.
-  const double reading_dt_s = step.long_step ? step.reading_dt_s : dt;
-  accel_elapsed_s_ += reading_dt_s;
-  mag_elapsed_s_ += reading_dt_s;
+  accel_elapsed_s_ += step.readings_dt_s();
+  mag_elapsed_s_ += step.readings_dt_s();
   const double accel_span_s = accel_elapsed_s_;
   const double mag_span_s = mag_elapsed_s_;
   if (accel_in) {

@@ -219,9 +219,8 @@ void ReferenceLayeredFilter::update(const FilterStep& step) {
       catching_up_ = true;
     }
   }
-  const double reading_dt_s = step.long_step ? step.reading_dt_s : dt;  // after lost rows: one interval
-  accel_elapsed_s_ += reading_dt_s;
-  mag_elapsed_s_ += reading_dt_s;
+  accel_elapsed_s_ += step.readings_dt_s();  // after lost rows: one interval
+  mag_elapsed_s_ += step.readings_dt_s();
   const double accel_span_s = accel_elapsed_s_;
   const double mag_span_s = mag_elapsed_s_;
   if (step.accel_m_s2) accel_elapsed_s_ = 0.0;

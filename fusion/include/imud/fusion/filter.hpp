@@ -32,7 +32,9 @@ struct FilterStep {
   /// last new gyro reading to this one, and the accelerometer and magnetometer readings stand for
   /// reading_dt_s, not for the time lost.
   bool long_step = false;
-  double reading_dt_s = 0.0;  // dt_s, or the nominal interval on a long step
+  double reading_dt_s = 0.0;  // the nominal interval on a long step
+  /// The interval this row's accelerometer and magnetometer readings stand for.
+  double readings_dt_s() const { return long_step ? reading_dt_s : dt_s; }
 };
 
 class OrientationFilter {
