@@ -68,8 +68,17 @@ bool InputGuard::repeats(const Eigen::Vector3d& reading, std::int64_t timestamp_
                       since_ns < kMaxHoldNs;
   const bool repeat = recent && *previous.value == reading;
   if (previous.value) {
-    previous.rows = std::min(previous.rows + 1, kRepeatWindow);
-    previous.repeat_fraction += ((repeat ? 1.0 : 0.0) - previous.repeat_fraction) / previous.rows;
+    // A running mean over the first kRepeatWindow rows, then an exponential one over that many:
+    // past the start the weight is the power of two 1/kRepeatWindow, a multiplication as exact as
+    // the division (which every reading of every sensor would otherwise wait for).
+    static_assert((kRepeatWindow & (kRepeatWindow - 1)) == 0, "a power of two: x / w == x * (1 / w)");
+    constexpr double kSteadyWeight = 1.0 / kRepeatWindow;
+    const double change = (repeat ? 1.0 : 0.0) - previous.repeat_fraction;
+    if (previous.rows < kRepeatWindow) {
+      previous.repeat_fraction += change / ++previous.rows;
+    } else {
+      previous.repeat_fraction += change * kSteadyWeight;
+    }
   }
   if (!repeat) {
     previous.value = reading;

@@ -1,5 +1,6 @@
 #include "imud/fusion/offline_smoother.hpp"
 
+#include "bulk_allocator.hpp"
 #include "imud/fusion/field_lag.hpp"
 #include "imud/fusion/input_guard.hpp"
 #include "imud/fusion/integrators.hpp"
@@ -134,8 +135,8 @@ class PassVariance {
 // What the passes keep per accepted sample, as compactly as the combination allows: an hour at
 // 1 kHz is 3.6 million of each, and every page of them costs a fault on first touch (64 + 24 bytes
 // instead of 88 + 40: an hour's smoothing went from 1007 to 874 ns a sample,
-// bench/offline_bench.cpp). The forward pass's orientation, which the combination differences
-// against, is kept in double; the backward pass's in float (6e-8 of a unit quaternion, 1e-5°), and
+// bench/offline_bench.cpp; with bulk_allocator.hpp's huge pages and no zeroing, from about 800 to
+// 630). The forward pass's orientation, which the combination differences against, is kept in double; the backward pass's in float (6e-8 of a unit quaternion, 1e-5°), and
 // the rate and bias (outputs only) in float.
 
 /// A unit quaternion as four unaligned numbers (Eigen's own would pad the points to 16 bytes).
@@ -175,8 +176,8 @@ Vec3 log_small(const Quat& q) {
 
 /// The positions of the samples the tracker will accept (its input guard's admission rule, which
 /// only the gyro and the time enter: the same on remapped samples). Both passes run over exactly these.
-std::vector<std::uint32_t> accepted_positions(std::span<const ImuSample> samples) {
-  std::vector<std::uint32_t> out;
+BulkVector<std::uint32_t> accepted_positions(std::span<const ImuSample> samples) {
+  BulkVector<std::uint32_t> out;
   out.reserve(samples.size());
   std::optional<std::int64_t> last_ns;
   for (std::size_t k = 0; k < samples.size(); ++k) {
@@ -221,7 +222,7 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
   config.layered.output_lead_s.reset();  // applied once, to the combination
   config.initial_q_world_body.reset();
 
-  const std::vector<std::uint32_t> accepted = accepted_positions(samples);
+  const BulkVector<std::uint32_t> accepted = accepted_positions(samples);
   const std::size_t n = accepted.size();
   // Every field reading moves to the row it was measured at (field_lag.hpp): row j carries the
   // reading lag rows later, between rows interpolated linearly (the nearer one where only one of
@@ -244,14 +245,15 @@ TrackerCounters smooth_offline(std::span<const ImuSample> samples, const Offline
   };
   const bool moves_field = lag != 0.0;
 
-  std::vector<ForwardPoint> forward(n);
+  // Each pass writes its points before they are read: forward[j] where matched[j], backward[j] for every j.
+  BulkVector<ForwardPoint> forward(n);
   Estimate forward_end;  // the forward pass's last estimate
-  std::vector<std::uint8_t> forward_flags(n, 0);
-  std::vector<std::uint8_t> backward_flags(n, 0);
+  BulkVector<std::uint8_t> forward_flags(n, 0);
+  BulkVector<std::uint8_t> backward_flags(n, 0);
   std::vector<bool> matched(n, false);
-  std::vector<BackwardPoint> backward(n);
+  BulkVector<BackwardPoint> backward(n);
   // Field readings a pass leaves out: those the other pass's detector called disturbed (second round).
-  std::vector<std::uint8_t> skip_forward(n, 0), skip_backward(n, 0);
+  BulkVector<std::uint8_t> skip_forward(n, 0), skip_backward(n, 0);
   Tracker tracker(config);
   // For the backward pass (below): readings shifted by one sample, time mirrored.
   const bool shift = config.filter == "layered" && config.layered.rates_are_interval_means;
