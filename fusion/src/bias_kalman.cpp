@@ -37,12 +37,14 @@ void BiasKalman::update_at_rest(const Vec3& gyro_lowpass_rad_s) {
   correct(gyro_lowpass_rad_s - state_.bias_rad_s, Mat3::Identity(), Vec3::Constant(w_rest_));
 }
 
-void BiasKalman::update_in_motion(const Vec3& y_world_rad_s, const Mat3& h, bool vertical_measured) {
+void BiasKalman::update_in_motion(const Vec3& y_world_rad_s, const Mat3& h, bool vertical_measured,
+                                  double start_up_variance) {
   if (cached_dt_s_ < 0.0) return;
   const Vec3 hb = h * state_.bias_rad_s;
   const double y_z = vertical_measured ? y_world_rad_s.z() : 0.0;
   const Vec3 error(y_world_rad_s.x() - hb.x(), y_world_rad_s.y() - hb.y(), y_z - hb.z());
-  correct(error, h, Vec3(w_motion_, w_motion_, vertical_measured ? w_heading_ : w_vertical_));
+  const double w = w_motion_ + start_up_variance;
+  correct(error, h, Vec3(w, w, vertical_measured ? w_heading_ : w_vertical_));
 }
 
 void BiasKalman::correct(const Vec3& error, const Mat3& h, const Vec3& w_diag) {

@@ -38,6 +38,7 @@ void ComplementaryFilter::restart_after_gap() {
   state_.has_mag_lp = false;  // the device may have turned into another field in the gap
   state_.q_at_gyro = state_.q_world_body;
   state_.gyro_elapsed_s = 0.0;
+  state_.held_rate.reset();  // no line across the gap
   integrator_.reset();
 }
 
@@ -212,13 +213,17 @@ void ComplementaryFilter::update(const FilterStep& step) {
   // for different times on a held row: the corrections for this row, the gyro for the time since
   // its last new reading.
   const Vec3 gyro_rad_s = step.omega_body_rad_s + s.integral_rad_s;
+  const bool interval_means = params_.integrator == IntegratorKind::exponential;
   s.gyro_elapsed_s += step.dt_s;
   if (step.gyro_held) {
     if (step.dt_s > 0.0) {
       s.q_at_gyro = (s.q_at_gyro * exp_rotation_vector(correction * step.dt_s)).normalized();
       s.time_since_start_s += step.dt_s;
     }
-    s.q_world_body = (s.q_at_gyro * exp_rotation_vector(gyro_rad_s * s.gyro_elapsed_s)).normalized();
+    // Interval means (the exponential integrator): along the rate's line through the last two
+    // readings (HeldRateLine); instantaneous readings: the last one.
+    const Vec3 rate_rad_s = interval_means ? s.held_rate.rate(gyro_rad_s, s.gyro_elapsed_s) : gyro_rad_s;
+    s.q_world_body = (s.q_at_gyro * exp_rotation_vector(rate_rad_s * s.gyro_elapsed_s)).normalized();
   } else {
     const double gyro_dt_s = s.gyro_elapsed_s;
     s.gyro_elapsed_s = 0.0;
@@ -240,6 +245,7 @@ void ComplementaryFilter::update(const FilterStep& step) {
     } else {
       integrator_.set_previous_rate(Vec3(gyro_rad_s + correction));
     }
+    if (interval_means) s.held_rate.new_reading(gyro_rad_s, s.has_last_gyro ? &s.last_gyro_rad_s : nullptr, gyro_dt_s, step.long_step);
     s.last_gyro_rad_s = gyro_rad_s;
     s.has_last_gyro = true;
     const bool was_clipped = clip_.active();

@@ -44,6 +44,7 @@ void LayeredFilter::initialize(const Quat& q_world_body) {
   heading_started_ = false;
   last_heading_steady_ = false;
   inv_accel_lp_norm_ = 0.0;
+  tilt_start_up_ = TiltStartUp{};
   has_vertical_lp_ = false;
   window_ = BiasWindow{};
   mag_init_gain_ = 1.0;
@@ -53,6 +54,7 @@ void LayeredFilter::initialize(const Quat& q_world_body) {
   mag_detector_.reset();
   integrator_.reset();
   has_previous_omega_ = false;
+  held_rate_.reset();
   q_inertial_at_gyro_ = q_inertial_body_;
   gyro_elapsed_s_ = 0.0;
   accel_elapsed_s_ = 0.0;
@@ -65,6 +67,7 @@ void LayeredFilter::initialize(const Quat& q_world_body) {
 void LayeredFilter::restart_after_gap() {
   integrator_.reset();
   has_previous_omega_ = false;
+  held_rate_.reset();
   q_inertial_at_gyro_ = q_inertial_body_;
   gyro_elapsed_s_ = 0.0;
 }
@@ -85,9 +88,10 @@ void LayeredFilter::start_catch_up() {
 void LayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, bool long_step) {
   gyro_elapsed_s_ += row_dt_s;
   if (held) {
-    // Between readings: the last rate, from the last reading (the state stays there).
+    // Between readings the state stays at the last one; the published orientation is predicted
+    // from it along the rate's line through the last two readings (HeldRateLine, integrators.hpp).
     if (gyro_elapsed_s_ > 0.0)
-      q_inertial_body_ = q_inertial_at_gyro_ * exp_rotation_vector_fast(omega * gyro_elapsed_s_);
+      q_inertial_body_ = q_inertial_at_gyro_ * exp_rotation_vector_fast(held_rate_.rate(omega, gyro_elapsed_s_) * gyro_elapsed_s_);
     return;
   }
   const double dt_s = gyro_elapsed_s_;
@@ -112,6 +116,7 @@ void LayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, boo
     q_inertial_body_ = q_inertial_body_ * exp_rotation_vector_fast(rotvec_rad);
   }
   q_inertial_at_gyro_ = q_inertial_body_;
+  held_rate_.new_reading(omega, has_previous_omega_ ? &previous_omega_rad_s_ : nullptr, dt_s, long_step);
   previous_omega_rad_s_ = omega;
   has_previous_omega_ = true;
 }
@@ -127,6 +132,7 @@ LayeredState LayeredFilter::state() const {
   s.gyro_elapsed_s = gyro_elapsed_s_;
   s.previous_omega_rad_s = previous_omega_rad_s_;
   s.has_previous_omega = has_previous_omega_;
+  s.held_rate = held_rate_;
   s.integrator_previous_rate_rad_s = integrator_.previous_rate();
   s.clip = clip_bridge_.state();
   s.clipped = clipped_;
@@ -134,6 +140,7 @@ LayeredState LayeredFilter::state() const {
   s.catch_up_left_s = catch_up_left_s_;
   s.accel_lp = accel_lp_.state();
   s.inv_accel_lp_norm = inv_accel_lp_norm_;
+  s.tilt_start_up = tilt_start_up_;
   s.accel_elapsed_s = accel_elapsed_s_;
   s.mag_elapsed_s = mag_elapsed_s_;
   s.heading_elapsed_s = heading_elapsed_s_;
@@ -166,6 +173,7 @@ void LayeredFilter::set_state(const LayeredState& s) {
   gyro_elapsed_s_ = s.gyro_elapsed_s;
   previous_omega_rad_s_ = s.previous_omega_rad_s;
   has_previous_omega_ = s.has_previous_omega;
+  held_rate_ = s.held_rate;
   integrator_.set_previous_rate(s.integrator_previous_rate_rad_s);
   clip_bridge_.set_state(s.clip);
   clipped_ = s.clipped;
@@ -173,6 +181,7 @@ void LayeredFilter::set_state(const LayeredState& s) {
   catch_up_left_s_ = s.catch_up_left_s;
   accel_lp_.set_state(s.accel_lp);
   inv_accel_lp_norm_ = s.inv_accel_lp_norm;
+  tilt_start_up_ = s.tilt_start_up;
   accel_elapsed_s_ = s.accel_elapsed_s;
   mag_elapsed_s_ = s.mag_elapsed_s;
   heading_elapsed_s_ = s.heading_elapsed_s;
@@ -236,6 +245,9 @@ std::optional<Eigen::Vector2d> LayeredFilter::correct_tilt(const Vec3& accel, do
   // product in the inertial frame, cheaper than turning the reading into the world).
   const double r2 = r * r;
   const double angle2 = (accel_inertial - lp).cross(lp).squaredNorm() * r2 * r2;
+  tilt_start_up_.elapsed_s += dt_s;
+  tilt_start_up_.angle_sum_rad2 += 0.5 * angle2;
+  ++tilt_start_up_.readings;
   uncertainty_.correct_tilt(catching_up_ ? coeffs_.uncertainty_catch_up_alpha : coeffs_.uncertainty_tilt_alpha,
                             angle2, coeffs_.uncertainty_tilt_residual_alpha);
   // Shortest rotation taking `up` to +z: axis up × ẑ = (u_y, −u_x, 0), angle acos(u_z), so
@@ -360,7 +372,7 @@ void LayeredFilter::update_bias(const Mat3& r6) {
     h.row(2) = vertical_row_lp_.transpose();
     y.z() = -w.heading_rad / t + vertical_bias_lp_rad_s_;
   }
-  bias_.update_in_motion(y, h, vertical_measured);
+  bias_.update_in_motion(y, h, vertical_measured, tilt_start_up_.bias_variance_rad2_s2());
 }
 
 void LayeredFilter::update(const FilterStep& step) {

@@ -97,6 +97,20 @@ void fields(V& v, fusion::OrientationUncertaintyState& s) {
 }
 
 template <class V>
+void fields(V& v, fusion::HeldRateLine& s) {
+  v("slope_rad_s2", s.slope_rad_s2);
+  v("last_reading_dt_s", s.last_reading_dt_s);
+  v("has_slope", s.has_slope);
+}
+
+template <class V>
+void fields(V& v, fusion::TiltStartUp& s) {
+  v("elapsed_s", s.elapsed_s);
+  v("angle_sum_rad2", s.angle_sum_rad2);
+  v("readings", s.readings);
+}
+
+template <class V>
 void fields(V& v, fusion::LayeredBiasWindow& s) {
   v("duration_s", s.duration_s);
   v("tilt_rad", s.tilt_rad);
@@ -120,6 +134,7 @@ void fields(V& v, fusion::LayeredState& s) {
   v("gyro_elapsed_s", s.gyro_elapsed_s);
   v("previous_omega_rad_s", s.previous_omega_rad_s);
   v("has_previous_omega", s.has_previous_omega);
+  v("held_rate", s.held_rate);
   v("integrator_previous_rate_rad_s", s.integrator_previous_rate_rad_s);
   v("clip", s.clip);
   v("clipped", s.clipped);
@@ -127,6 +142,7 @@ void fields(V& v, fusion::LayeredState& s) {
   v("catch_up_left_s", s.catch_up_left_s);
   v("accel_lp", s.accel_lp);
   v("inv_accel_lp_norm", s.inv_accel_lp_norm);
+  v("tilt_start_up", s.tilt_start_up);
   v("accel_elapsed_s", s.accel_elapsed_s);
   v("mag_elapsed_s", s.mag_elapsed_s);
   v("heading_elapsed_s", s.heading_elapsed_s);
@@ -154,6 +170,7 @@ void fields(V& v, fusion::ComplementaryState& s) {
   v("gyro_elapsed_s", s.gyro_elapsed_s);
   v("last_gyro_rad_s", s.last_gyro_rad_s);
   v("has_last_gyro", s.has_last_gyro);
+  v("held_rate", s.held_rate);
   v("clip", s.clip);
   v("integral_rad_s", s.integral_rad_s);
   v("accel_world_lp_m_s2", s.accel_world_lp_m_s2);

@@ -35,11 +35,16 @@ void ReferenceLayeredFilter::initialize(const Quat& q_world_body) {
   q_inertial_at_gyro_ = q_inertial_body_;
   gyro_elapsed_s_ = 0.0;
   has_previous_omega_ = false;
+  rate_before_rad_s_.reset();
+  last_reading_dt_s_ = 0.0;
   clip_bridge_.reset();
   clipped_ = false;
   catching_up_ = false;
   accel_lp_.reset();
   accel_elapsed_s_ = 0.0;
+  tilt_elapsed_s_ = 0.0;
+  tilt_angle2_sum_rad2_ = 0.0;
+  tilt_readings_ = 0;
   mag_elapsed_s_ = 0.0;
   heading_elapsed_s_ = 0.0;
   field6_sum_uT_.setZero();
@@ -58,6 +63,8 @@ void ReferenceLayeredFilter::initialize(const Quat& q_world_body) {
 
 void ReferenceLayeredFilter::restart_after_gap() {
   has_previous_omega_ = false;
+  rate_before_rad_s_.reset();
+  last_reading_dt_s_ = 0.0;
   q_inertial_at_gyro_ = q_inertial_body_;
   gyro_elapsed_s_ = 0.0;
 }
@@ -65,8 +72,20 @@ void ReferenceLayeredFilter::restart_after_gap() {
 void ReferenceLayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, bool long_step) {
   gyro_elapsed_s_ += row_dt_s;
   if (held) {
-    // A held row: the last rate from the last reading, as in the fast filter.
-    if (gyro_elapsed_s_ > 0.0) q_inertial_body_ = (q_inertial_at_gyro_ * exp_exact(omega * gyro_elapsed_s_)).normalized();
+    // A held row: the rate on the line through the last two interval means (at their intervals'
+    // middles), at the middle of the time since the last reading, as in the fast filter.
+    if (gyro_elapsed_s_ > 0.0) {
+      Vec3 rate_rad_s = omega;
+      if (rate_before_rad_s_) {
+        // Times from the last reading: its interval's middle, the one before's, the prediction's.
+        const double t_last_s = -0.5 * last_reading_dt_s_;
+        const double t_before_s = -last_reading_dt_s_ - 0.5 * before_reading_dt_s_;
+        const double t_s = 0.5 * gyro_elapsed_s_;
+        // The two readings as they were taken (each with the bias of its time, as the fast filter).
+        rate_rad_s = omega + (previous_omega_rad_s_ - *rate_before_rad_s_) * ((t_s - t_last_s) / (t_last_s - t_before_s));
+      }
+      q_inertial_body_ = (q_inertial_at_gyro_ * exp_exact(rate_rad_s * gyro_elapsed_s_)).normalized();
+    }
     return;
   }
   const double dt_s = gyro_elapsed_s_;
@@ -82,6 +101,11 @@ void ReferenceLayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool 
     q_inertial_body_ = (q_inertial_body_ * exp_exact(rotvec_rad)).normalized();
   }
   q_inertial_at_gyro_ = q_inertial_body_;
+  // For held rows: this reading and the one before, with their intervals, when adjacent.
+  rate_before_rad_s_.reset();
+  if (has_previous_omega_ && dt_s > 0.0 && last_reading_dt_s_ > 0.0 && !long_step) rate_before_rad_s_ = previous_omega_rad_s_;
+  before_reading_dt_s_ = last_reading_dt_s_;
+  last_reading_dt_s_ = long_step ? 0.0 : dt_s;
   previous_omega_rad_s_ = omega;
   has_previous_omega_ = true;
 }
@@ -94,8 +118,16 @@ std::optional<Eigen::Vector2d> ReferenceLayeredFilter::correct_tilt(const Vec3& 
   const double tau_s = catching_up_ ? tilt_catch_up_tau_s(params_) : params_.accel_tau_s;
   const ButterworthCoefficients k =
       last_accel_dt_s_ > 0.0 ? butterworth_coefficients(tau_s, last_accel_dt_s_) : ButterworthCoefficients{};
-  const Vec3& lp = accel_lp_.update(q_inertial_body_ * accel, dt_s, params_.accel_tau_s, k);
+  const Vec3 accel_inertial = q_inertial_body_ * accel;
+  const Vec3& lp = accel_lp_.update(accel_inertial, dt_s, params_.accel_tau_s, k);
   if (!(lp.squaredNorm() > 0.0)) return std::nullopt;
+  // Obvious form: the reading's part across the low-passed vertical, relative to the low-passed
+  // norm (the fast filter: a cross product), half of it per horizontal axis.
+  const Vec3 lp_unit = lp.normalized();
+  const Vec3 across = accel_inertial - accel_inertial.dot(lp_unit) * lp_unit;
+  tilt_elapsed_s_ += dt_s;
+  tilt_angle2_sum_rad2_ += 0.5 * across.squaredNorm() / lp.squaredNorm();
+  ++tilt_readings_;
   // Obvious form: normalized by its norm (the fast filter: one Newton step for 1/‖lp‖ from the
   // previous sample's value).
   const Vec3 up = (q_tilt_ * lp).normalized();
@@ -195,7 +227,12 @@ void ReferenceLayeredFilter::update_bias(const Mat3& r6) {
     h.row(2) = vertical_row_lp_.transpose();
     y.z() = -w.heading_rad / t + vertical_bias_lp_rad_s_;
   }
-  bias_.update_in_motion(y, h, vertical_measured);
+  // The low-pass's start-up: the mean squared angle over the time it has run, squared.
+  const double start_up_variance =
+      tilt_readings_ > 0 && tilt_elapsed_s_ > 0.0
+          ? (tilt_angle2_sum_rad2_ / tilt_readings_) / (tilt_elapsed_s_ * tilt_elapsed_s_)
+          : 0.0;
+  bias_.update_in_motion(y, h, vertical_measured, start_up_variance);
 }
 
 void ReferenceLayeredFilter::update(const FilterStep& step) {

@@ -63,6 +63,10 @@ class ReferenceLayeredFilter final : public OrientationFilter {
   double gyro_elapsed_s_ = 0.0;
   Vec3 previous_omega_rad_s_ = Vec3::Zero();
   bool has_previous_omega_ = false;
+  // Held rows: the reading before the last (when adjacent to it), and the two readings' intervals.
+  std::optional<Vec3> rate_before_rad_s_;
+  double last_reading_dt_s_ = 0.0;
+  double before_reading_dt_s_ = 0.0;
   ClipBridge clip_bridge_;
   bool clipped_ = false;
   bool catching_up_ = false;
@@ -71,6 +75,11 @@ class ReferenceLayeredFilter final : public OrientationFilter {
   ButterworthLowpass<3> accel_lp_;
   double accel_elapsed_s_ = 0.0;
   double last_accel_dt_s_ = 0.0;  // the last positive accelerometer interval (see correct_tilt)
+  // The low-pass's start-up (TiltStartUp in layered_filter.hpp): time run, the readings' squared
+  // angles from the low-passed vertical per axis, summed, and how many.
+  double tilt_elapsed_s_ = 0.0;
+  double tilt_angle2_sum_rad2_ = 0.0;
+  int tilt_readings_ = 0;
 
   double mag_elapsed_s_ = 0.0;
   double heading_elapsed_s_ = 0.0;

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numbers>
 
@@ -148,6 +149,28 @@ TEST(LayeredOnSimulation, TumblingBodyWithBias9D) {
   EXPECT_LT(r.inclination_rms_deg, 0.4);
   EXPECT_LT(r.heading_rms_deg, 0.4);
   EXPECT_LT(r.bias_error_rad_s.norm(), 0.12 * kDeg) << r.bias_error_rad_s.transpose() / kDeg;
+}
+
+TEST(LayeredOnSimulation, ASwingFromTheFirstSampleTeachesNoBias) {
+  // The wobble, swinging from its first sample, with a world-fixed kinetic acceleration of
+  // 1.5 and 1.0 m/s² at 0.9 Hz (a pendulum released, a wand in a hand): the tilt low-pass starts as
+  // the mean of readings 9° apart, and the bias filter must not read its settling as a bias
+  // (TiltStartUp, layered_filter.hpp). 6D: only the tilt teaches the bias.
+  RunOptions o;
+  o.duration_s = 60.0;
+  o.with_mag = false;
+  o.inject = [](double t_s, const Quat& q_world_body, ImuSample& s) {
+    const double phase = 2.0 * std::numbers::pi * 0.9 * t_s;
+    if (s.accel_m_s2) *s.accel_m_s2 += q_world_body.conjugate() * Vec3(1.5 * std::sin(phase), 1.0 * std::cos(phase), 0.0);
+  };
+  sim::Scenario swinging = with_bias("wobble", kBiasDegS);
+  const SimScore r = run(swinging, layered_config(), o);
+  std::printf("swinging from the first sample, 6D: inclination %.3f deg, bias error %.3f deg/s\n", r.inclination_rms_deg,
+              r.bias_error_rad_s.head<2>().norm() / kDeg);
+  // At the time of writing: inclination from 10 s 0.20°, bias off by 0.002 °/s at 60 s; with the
+  // steady-state measurement model alone (no start-up variance) 0.76° and 0.036 °/s.
+  EXPECT_LT(r.inclination_rms_deg, 0.4);
+  EXPECT_LT(r.bias_error_rad_s.head<2>().norm(), 0.02 * kDeg) << r.bias_error_rad_s.transpose() / kDeg;
 }
 
 TEST(LayeredOnSimulation, AnAveragingImuIsReadAsIntervalMeans) {

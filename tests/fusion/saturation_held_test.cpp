@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace imud::fusion {
 namespace {
 
@@ -93,6 +96,41 @@ TEST(TrackerHeld, HeldGyroIsIntegratedOverTheRealTimeBetweenReadings) {
   }
   EXPECT_NEAR(angle_deg(e->q_world_body, Quat::Identity()), 0.02 * kRadToDeg, 1e-9);
   EXPECT_EQ(t.counters().gyro_held, 1u);
+}
+
+TEST(TrackerHeld, AHeldRowIsPredictedAlongTheRatesLine) {
+  // A 50 Hz gyro in 100 Hz rows under a constant angular acceleration about z: ω(t) = ω0 + α t, each
+  // new reading the exact mean over the 20 ms since the last one, ω0 + α (t − 10 ms). The yaw is
+  // then ω0 t + α t²/2 on every row: on new rows by the integration of interval means, on held rows
+  // only if the rate is taken on the line through the last two readings (HeldRateLine). The last
+  // reading alone would lag by α · 15 ms over the 10 ms: 3e-4 rad here.
+  TrackerConfig c;
+  c.initial_q_world_body = Quat::Identity();
+  c.layered.rest_bias = false;
+  Tracker t(c);
+  constexpr double kOmega0 = 0.5, kAlpha = 2.0;  // rad/s, rad/s²
+  Vec3 reading = Vec3::Zero();
+  double worst_held_rad = 0.0;
+  int held_rows = 0;
+  for (int k = 0; k <= 200; ++k) {
+    const double t_s = k * 0.01;
+    if (k % 2 == 0) reading = Vec3(0.0, 0.0, kOmega0 + kAlpha * (t_s - 0.01));
+    ImuSample s;
+    s.timestamp_ns = k * kStep;
+    s.gyro_rad_s = reading;
+    const auto e = t.update(s);
+    ASSERT_TRUE(e.has_value());
+    if (k < 4) continue;  // the line needs two readings after the first
+    const double yaw_rad = 2.0 * std::atan2(e->q_world_body.z(), e->q_world_body.w());
+    const double truth_rad = kOmega0 * t_s + 0.5 * kAlpha * t_s * t_s;
+    EXPECT_NEAR(yaw_rad, truth_rad, 1e-9) << "row " << k;
+    if (e->status & kStatusHeld) {
+      ++held_rows;
+      worst_held_rad = std::max(worst_held_rad, std::abs(yaw_rad - truth_rad));
+    }
+  }
+  EXPECT_GT(held_rows, 90);
+  EXPECT_LT(worst_held_rad, 1e-9);
 }
 
 TEST(TrackerHeld, HeldAccelAndFieldAreNoNewReadingNotARejection) {

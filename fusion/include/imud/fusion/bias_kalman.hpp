@@ -63,8 +63,11 @@ class BiasKalman {
   void update_at_rest(const Vec3& gyro_lowpass_rad_s);
   /// Motion update: y (world, rad/s) and H = LP(R_world_body). y's x, y come from the tilt
   /// correction; its z from the heading correction when vertical_measured, else the vertical row
-  /// is the weak prior (world-vertical bias zero) and y's z is ignored.
-  void update_in_motion(const Vec3& y_world_rad_s, const Mat3& h_world_body, bool vertical_measured);
+  /// is the weak prior (world-vertical bias zero) and y's z is ignored. start_up_variance
+  /// [(rad/s)²] is added to the horizontal rows' (the tilt low-pass's start-up, TiltStartUp in
+  /// layered_filter.hpp).
+  void update_in_motion(const Vec3& y_world_rad_s, const Mat3& h_world_body, bool vertical_measured,
+                        double start_up_variance = 0.0);
 
   const Vec3& bias_rad_s() const { return state_.bias_rad_s; }
   const BiasKalmanState& state() const { return state_; }

@@ -79,6 +79,7 @@ struct ComplementaryState {
   double gyro_elapsed_s = 0.0;           // since the last new gyro reading
   Vec3 last_gyro_rad_s = Vec3::Zero();   // that reading (bias-corrected), for a long step
   bool has_last_gyro = false;
+  HeldRateLine held_rate;                // exponential integrator (interval means): held rows' predicted rate
   ClipBridgeState clip;                  // the clip bridge's
   Vec3 integral_rad_s = Vec3::Zero();    // b_I, added to the rate
   Vec3 accel_world_lp_m_s2 = Vec3::Zero();  // low-passed accelerometer in the world frame

@@ -58,6 +58,36 @@ Quat integrate_exponential(const Quat& q_world_body, const Vec3& omega_body_rad_
 Quat integrate_coning(const Quat& q_world_body, const Vec3& omega_start_body_rad_s,
                       const Vec3& omega_end_body_rad_s, double dt_s);
 
+/// The rate a held gyro row (no new reading: a gyro slower than its rows) is predicted with, for
+/// interval-mean readings. Each reading ω̄ₖ is the mean over its interval Tₖ and stands for the
+/// interval's middle, so two adjacent readings give the line ω(t) through their middles; the
+/// published orientation e seconds after the last reading turns by e · ω at the middle of those e
+/// seconds: ω̄ₖ + slope · (Tₖ + e)/2. The last reading alone is that rate half an interval and
+/// more late, off by the angular acceleration times (Tₖ + e)/2 (simulated swinging wobble at up
+/// to 6 rad/s, gyro at 50 Hz in 100 Hz rows: 6D inclination 0.146° → 0.128°, against 0.121° with
+/// the gyro on every row). The filter's own state stays at the last reading: only the prediction
+/// uses the line.
+struct HeldRateLine {
+  Vec3 slope_rad_s2 = Vec3::Zero();  // between the last two readings' middles
+  double last_reading_dt_s = 0.0;    // the last reading's interval Tₖ (0: none that a line can start from)
+  bool has_slope = false;
+
+  void reset() { *this = HeldRateLine{}; }
+  /// A new reading ω̄ₖ over dt_s, after `previous` ω̄ₖ₋₁ (nullptr: none, or across a gap); a long
+  /// step (rows lost) is not adjacent to the reading before it, and starts no line.
+  void new_reading(const Vec3& omega_rad_s, const Vec3* previous_rad_s, double dt_s, bool long_step) {
+    has_slope = previous_rad_s && dt_s > 0.0 && last_reading_dt_s > 0.0 && !long_step;
+    if (has_slope) slope_rad_s2 = (omega_rad_s - *previous_rad_s) / (0.5 * (dt_s + last_reading_dt_s));
+    last_reading_dt_s = long_step ? 0.0 : dt_s;
+  }
+  /// The rate for the elapsed_s since the last reading, whose rate (as the filter now corrects it)
+  /// is omega_rad_s.
+  Vec3 rate(const Vec3& omega_rad_s, double elapsed_s) const {
+    if (!has_slope) return omega_rad_s;
+    return omega_rad_s + (0.5 * (last_reading_dt_s + elapsed_s)) * slope_rad_s2;
+  }
+};
+
 /// A chosen method with the one piece of history the coning method needs (the previous rate).
 class Integrator {
  public:

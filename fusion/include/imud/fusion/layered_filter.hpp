@@ -37,6 +37,7 @@
 #include "imud/fusion/mag_disturbance.hpp"
 #include "imud/fusion/orientation_uncertainty.hpp"
 
+#include <cstdint>
 #include <optional>
 
 namespace imud::fusion {
@@ -159,6 +160,27 @@ struct LayeredBiasWindow {
   int heading_corrections = 0;  // steady heading corrections summed in heading_rad
 };
 
+/// The tilt low-pass's start-up, as the motion bias sees it. The low-pass starts as the running
+/// mean of the readings (ButterworthLowpass), so over its first t seconds the tilt layer corrects
+/// the frame by the mean's changes as much as by the bias: readings spread by s about the vertical
+/// (per horizontal axis) move the mean, and the frame, at about s / t. The bias filter's motion
+/// measurement assumes the steady state, so its variance gets s² / t² more (BiasKalman,
+/// update_in_motion): a body that swings from its first sample (a pendulum released, a wand in a
+/// hand) has its kinetic acceleration in s, and its bias is no longer learnt from the mean's
+/// settling (simulated swinging wobble, true bias 0.6 °/s: the estimate went to the 2 °/s clip in
+/// half a second and was still 1.2 °/s off at 5 s; 6D inclination from 10 s 0.54° → 0.12°).
+/// A body still or turning without kinetic acceleration has s at the accelerometer's noise, and
+/// learns as before.
+struct TiltStartUp {
+  double elapsed_s = 0.0;       // accelerometer time the low-pass has run
+  double angle_sum_rad2 = 0.0;  // Σ over those readings of their squared angle from the low-passed vertical, per axis
+  std::uint64_t readings = 0;
+  /// s² / t² [(rad/s)²]; 0 before the first reading.
+  double bias_variance_rad2_s2() const {
+    return readings > 0 && elapsed_s > 0.0 ? angle_sum_rad2 / static_cast<double>(readings) / (elapsed_s * elapsed_s) : 0.0;
+  }
+};
+
 /// The filter's complete state: a LayeredFilter with the same params that is given another's
 /// state (set_state) continues exactly as that one would, bit for bit. What is derived from the
 /// params and the sample intervals (low-pass coefficients, gains) is not state: it is recomputed
@@ -176,6 +198,7 @@ struct LayeredState {
   double gyro_elapsed_s = 0.0;                 // since the last new gyro reading
   Vec3 previous_omega_rad_s = Vec3::Zero();    // interval-mean readings: the last interval's rate
   bool has_previous_omega = false;
+  HeldRateLine held_rate;                      // interval-mean readings: held rows' predicted rate
   std::optional<Vec3> integrator_previous_rate_rad_s;  // instantaneous readings: the coning start
   ClipBridgeState clip;
   bool clipped = false;          // the gyro is at its rail (or its clip is still to close)
@@ -185,6 +208,7 @@ struct LayeredState {
   // The tilt layer.
   ButterworthState<3> accel_lp;      // accelerometer in the inertial frame
   double inv_accel_lp_norm = 0.0;    // 1/‖accel_lp‖, refined each sample
+  TiltStartUp tilt_start_up;         // since initialize(): what the low-pass's start-up costs the bias
   double accel_elapsed_s = 0.0;      // since the last accelerometer reading
 
   // The heading layer.
@@ -299,6 +323,7 @@ class LayeredFilter final : public OrientationFilter {
   double gyro_elapsed_s_ = 0.0;
   Vec3 previous_omega_rad_s_ = Vec3::Zero();
   bool has_previous_omega_ = false;
+  HeldRateLine held_rate_;
   Integrator integrator_;
   ClipBridge clip_bridge_;
   bool clipped_ = false;
@@ -306,6 +331,7 @@ class LayeredFilter final : public OrientationFilter {
   double catch_up_left_s_ = 0.0;
   ButterworthLowpass<3> accel_lp_;
   double inv_accel_lp_norm_ = 0.0;
+  TiltStartUp tilt_start_up_;
   double accel_elapsed_s_ = 0.0;
   double mag_elapsed_s_ = 0.0;
   double heading_elapsed_s_ = 0.0;
