@@ -234,9 +234,10 @@ void ComplementaryFilter::update(const FilterStep& step) {
       const Vec3 omega = step.dt_s == gyro_dt_s ? Vec3(gyro_rad_s + correction)
                                                 : Vec3(gyro_rad_s + correction * (step.dt_s / gyro_dt_s));
       if (step.long_step && s.has_last_gyro) {
-        // Rows lost: the mean of the readings at the step's two ends.
-        s.q_at_gyro = (s.q_at_gyro * exp_rotation_vector(gyro_dt_s * (omega + 0.5 * (s.last_gyro_rad_s - gyro_rad_s))))
-                          .normalized();
+        // Rows lost: the gyro's rate bridged from the readings at the step's two ends
+        // (bridge_lost_rows), then this row's corrections.
+        s.q_at_gyro = bridge_lost_rows(s.q_at_gyro, s.last_gyro_rad_s, s.held_rate, gyro_rad_s, gyro_dt_s, step.reading_dt_s);
+        s.q_at_gyro = (s.q_at_gyro * exp_rotation_vector(correction * step.dt_s)).normalized();
         integrator_.set_previous_rate(omega);
       } else {
         s.q_at_gyro = integrator_.step(s.q_at_gyro, omega, gyro_dt_s);

@@ -74,6 +74,30 @@ Quat integrate_exponential(const Quat& q, const Vec3& w, double dt_s) {
   return unit_product(q, exp_rotation_vector_fast(w * dt_s));
 }
 
+Quat bridge_lost_rows(const Quat& q, const Vec3& omega_before_rad_s, const HeldRateLine& before,
+                      const Vec3& omega_after_rad_s, double dt_s, double reading_dt_s) {
+  if (!(dt_s > 0.0)) return q;
+  if (!before.has_slope || !(reading_dt_s > 0.0) || !(reading_dt_s < dt_s))
+    return (q * exp_rotation_vector((0.5 * dt_s) * (omega_before_rad_s + omega_after_rad_s))).normalized();
+  // Time τ from the middle of the reading before: the step is [a, a + dt], the reading after
+  // stands for τ = end = a + dt − reading_dt / 2; ω(τ) = ω_before + slope τ + c τ², ω(end) = ω_after.
+  const double a = 0.5 * before.last_reading_dt_s;
+  const double end = a + dt_s - 0.5 * reading_dt_s;
+  const Vec3& slope = before.slope_rad_s2;
+  const Vec3 c = (omega_after_rad_s - omega_before_rad_s - end * slope) / (end * end);
+  const int pieces = static_cast<int>(std::ceil(dt_s / reading_dt_s - 1e-9));
+  Quat out = q;
+  double t0 = a;
+  for (int i = 1; i <= pieces; ++i) {
+    const double t1 = a + dt_s * i / pieces;
+    const Vec3 rotation = (t1 - t0) * omega_before_rad_s + (0.5 * (t1 * t1 - t0 * t0)) * slope +
+                          ((t1 * t1 * t1 - t0 * t0 * t0) / 3.0) * c;
+    out = out * exp_rotation_vector(rotation);
+    t0 = t1;
+  }
+  return out.normalized();
+}
+
 namespace {
 inline Quat coning_step(const Quat& q, const Vec3& w0, const Vec3& w1, double dt_s) {
   const Vec3 phi = (0.5 * dt_s) * (w0 + w1) + (dt_s * dt_s * (1.0 / 12.0)) * w0.cross(w1);

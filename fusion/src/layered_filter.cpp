@@ -85,7 +85,7 @@ void LayeredFilter::start_catch_up() {
   catching_up_ = true;
 }
 
-void LayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, bool long_step) {
+void LayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, bool long_step, double reading_dt_s) {
   gyro_elapsed_s_ += row_dt_s;
   if (held) {
     // Between readings the state stays at the last one; the published orientation is predicted
@@ -104,10 +104,9 @@ void LayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, boo
     return;
   }
   if (dt_s > 0.0 && long_step && has_previous_omega_) {
-    // Rows lost: this reading is the mean over its own interval only, not over the step. The rate
-    // is bridged by the mean of the readings at the step's two ends (no coning term: the two
-    // intervals it is for are not adjacent).
-    q_inertial_body_ = q_inertial_body_ * exp_rotation_vector((0.5 * dt_s) * (previous_omega_rad_s_ + omega));
+    // Rows lost: this reading is the mean over its own interval only, not over the step; the rate
+    // in between is bridged from the readings at the step's two ends (bridge_lost_rows).
+    q_inertial_body_ = bridge_lost_rows(q_inertial_body_, previous_omega_rad_s_, held_rate_, omega, dt_s, reading_dt_s);
   } else if (dt_s > 0.0) {
     Vec3 rotvec_rad = omega * dt_s;
     // Coning: the previous interval's rotation about another axis does not commute with this one.
@@ -381,7 +380,7 @@ void LayeredFilter::update(const FilterStep& step) {
   const Vec3 omega_rad_s = step.omega_body_rad_s - bias_.bias_rad_s();
   const double gyro_span_s = gyro_elapsed_s_ + dt;  // the time the gyro reading covers
   const Quat q_before_step = q_inertial_at_gyro_;  // at the previous new gyro reading
-  propagate(omega_rad_s, dt, step.gyro_held, step.long_step);
+  propagate(omega_rad_s, dt, step.gyro_held, step.long_step, step.reading_dt_s);
   uncertainty_.propagate(dt);
   // A clip: while it is open the inertial layer turns by the bridge's guess of what the rail hides
   // as well as by the readings; when the clip closes the rotation the rail hid is measured

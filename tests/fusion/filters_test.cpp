@@ -124,25 +124,39 @@ TEST(GyroFilter, WithoutRestTheBiasDrifts) {
 TEST(GyroFilter, AHeldRowWaitsForTheNextNewReading) {
   // A gyro read every second row (the row repeats its reading between): each new reading is the
   // mean rate over the two rows since the last one, so about one axis the angle after it is the
-  // sum of reading × 2 dt. The held row between is predicted from the last reading. Integrating
-  // each row's repeat instead puts every reading a row late.
+  // sum of reading × 2 dt. The held row between is predicted with the rate on the line through the
+  // last two readings, each at its interval's middle, taken at the middle of the held row
+  // (HeldRateLine); with one reading so far, with that reading. Integrating each row's repeat
+  // instead puts every reading a row late.
   GyroFilter f(IntegratorKind::exponential);
   f.initialize(Quat::Identity());
   constexpr double kDt = 0.01;
   double angle_rad = 0.0, omega_rad_s = 0.0;
   int last_new_row = 0;
+  // The last two readings and the middles of their intervals [s].
+  double before_rad_s = 0.0, before_mid_s = 0.0, last_mid_s = 0.0;
+  int readings = 0;
   for (int row = 1; row <= 200; ++row) {
     FilterStep step;
     step.dt_s = kDt;
     step.gyro_held = row % 2 == 0;
     if (!step.gyro_held) {
+      before_rad_s = omega_rad_s;
+      before_mid_s = last_mid_s;
       omega_rad_s = 3.0 * std::sin(0.05 * row);  // a new reading, over the rows since the last
       angle_rad += omega_rad_s * (row - last_new_row) * kDt;
+      last_mid_s = 0.5 * (last_new_row + row) * kDt;
       last_new_row = row;
+      ++readings;
     }
     step.omega_body_rad_s = Vec3(0.0, 0.0, omega_rad_s);
     f.update(step);
-    const double expected_rad = step.gyro_held ? angle_rad + omega_rad_s * kDt : angle_rad;
+    double held_rate_rad_s = omega_rad_s;
+    if (readings >= 2) {
+      const double t_s = (row - 0.5) * kDt;  // the middle of the held row
+      held_rate_rad_s += (omega_rad_s - before_rad_s) * (t_s - last_mid_s) / (last_mid_s - before_mid_s);
+    }
+    const double expected_rad = step.gyro_held ? angle_rad + held_rate_rad_s * kDt : angle_rad;
     const double got_rad = 2.0 * std::atan2(f.q_world_body().z(), f.q_world_body().w());
     ASSERT_NEAR(std::remainder(got_rad - expected_rad, 2.0 * std::numbers::pi), 0.0, 1e-9) << "row " << row;
   }

@@ -165,3 +165,46 @@ TEST(Integrators, ZeroStepAndZeroRateKeepOrientation) {
 
 }  // namespace
 }  // namespace imud::fusion
+
+namespace imud::fusion {
+namespace {
+
+TEST(HeldRateLine, IsTheLineThroughTheReadingsMiddles) {
+  // Readings of a rate ω(t) = 1 + 2 t (rad/s, about z) over intervals of 20 and 30 ms: each mean
+  // is the rate at its interval's middle. The line's rate for the next 10 ms is ω at their middle.
+  const auto rate = [](double t_s) { return Vec3(0.0, 0.0, 1.0 + 2.0 * t_s); };
+  HeldRateLine line;
+  line.new_reading(rate(0.01), nullptr, 0.02, false);  // [0, 20 ms]
+  EXPECT_FALSE(line.has_slope);
+  const Vec3 first = rate(0.01);
+  line.new_reading(rate(0.035), &first, 0.03, false);  // [20, 50 ms]
+  ASSERT_TRUE(line.has_slope);
+  EXPECT_NEAR((line.rate(rate(0.035), 0.01) - rate(0.055)).norm(), 0.0, 1e-12);
+  line.new_reading(rate(0.2), &first, 0.03, true);  // a long step starts no line
+  EXPECT_FALSE(line.has_slope);
+}
+
+TEST(BridgeLostRows, AParabolaAboutOneAxisIsIntegratedExactly) {
+  // About a fixed axis the rotation over the step is the integral of the rate. The rate
+  // ω(τ) = 0.5 + 3 τ − 20 τ² (rad/s, τ from the middle of the last reading before the step, whose
+  // interval was 10 ms): the step runs from τ = 5 ms for 150 ms, and the reading after it stands
+  // for the middle of its own 10 ms, τ = 150 ms.
+  const Vec3 axis = Vec3(1.0, -2.0, 0.5).normalized();
+  const auto rate = [](double tau) { return 0.5 + 3.0 * tau - 20.0 * tau * tau; };
+  const auto integral = [](double tau) { return 0.5 * tau + 1.5 * tau * tau - 20.0 / 3.0 * tau * tau * tau; };
+  HeldRateLine before;
+  before.has_slope = true;
+  before.last_reading_dt_s = 0.01;
+  before.slope_rad_s2 = 3.0 * axis;  // ω'(0)
+  const Quat q0 = exp_rotation_vector(Vec3(0.2, 0.1, -0.3));
+  const Quat q = bridge_lost_rows(q0, rate(0.0) * axis, before, rate(0.15) * axis, 0.15, 0.01);
+  const double expected_rad = integral(0.155) - integral(0.005);
+  EXPECT_LT(angle_deg(q, q0 * exp_rotation_vector(expected_rad * axis)), 1e-10);
+  // Without a slope: the mean of the two readings over the step.
+  const Quat mean = bridge_lost_rows(q0, rate(0.0) * axis, HeldRateLine{}, rate(0.15) * axis, 0.15, 0.01);
+  EXPECT_LT(angle_deg(mean, q0 * exp_rotation_vector(0.075 * (rate(0.0) + rate(0.15)) * axis)), 1e-10);
+  EXPECT_GT(angle_deg(mean, q0 * exp_rotation_vector(expected_rad * axis)), 1e-3);
+}
+
+}  // namespace
+}  // namespace imud::fusion

@@ -69,7 +69,7 @@ void ReferenceLayeredFilter::restart_after_gap() {
   gyro_elapsed_s_ = 0.0;
 }
 
-void ReferenceLayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, bool long_step) {
+void ReferenceLayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, bool long_step, double reading_dt_s) {
   gyro_elapsed_s_ += row_dt_s;
   if (held) {
     // A held row: the rate on the line through the last two interval means (at their intervals'
@@ -92,8 +92,14 @@ void ReferenceLayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool 
   gyro_elapsed_s_ = 0.0;
   q_inertial_body_ = q_inertial_at_gyro_;
   if (dt_s > 0.0 && long_step && has_previous_omega_) {
-    // Lost rows: the mean of the readings at both ends over the step, no coning.
-    q_inertial_body_ = (q_inertial_body_ * exp_exact(0.5 * dt_s * (previous_omega_rad_s_ + omega))).normalized();
+    // Lost rows: the shared bridge (integrators.hpp), given the slope from the two readings before.
+    HeldRateLine before;
+    if (rate_before_rad_s_) {
+      before.has_slope = true;
+      before.last_reading_dt_s = last_reading_dt_s_;
+      before.slope_rad_s2 = (previous_omega_rad_s_ - *rate_before_rad_s_) / (0.5 * (last_reading_dt_s_ + before_reading_dt_s_));
+    }
+    q_inertial_body_ = bridge_lost_rows(q_inertial_body_, previous_omega_rad_s_, before, omega, dt_s, reading_dt_s).normalized();
   } else if (dt_s > 0.0) {
     Vec3 rotvec_rad = omega * dt_s;
     if (has_previous_omega_) rotvec_rad += (dt_s * dt_s / 12.0) * previous_omega_rad_s_.cross(omega);
@@ -241,7 +247,7 @@ void ReferenceLayeredFilter::update(const FilterStep& step) {
   const Vec3 omega = step.omega_body_rad_s - bias_.bias_rad_s();
   const double gyro_span_s = gyro_elapsed_s_ + dt;
   const Quat q_before_step = q_inertial_at_gyro_;
-  propagate(omega, dt, step.gyro_held, step.long_step);
+  propagate(omega, dt, step.gyro_held, step.long_step, step.reading_dt_s);
   if (!step.gyro_held) {
     const bool was_clipped = clip_bridge_.active();
     const ClipBridgeUpdate bridged =

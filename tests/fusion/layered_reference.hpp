@@ -45,7 +45,7 @@ class ReferenceLayeredFilter final : public OrientationFilter {
   std::uint32_t status() const override { return status_; }
 
  private:
-  void propagate(const Vec3& omega_rad_s, double dt_s, bool held, bool long_step);
+  void propagate(const Vec3& omega_rad_s, double dt_s, bool held, bool long_step, double reading_dt_s);
   std::optional<Eigen::Vector2d> correct_tilt(const Vec3& accel_m_s2, double dt_s);
   std::optional<double> correct_heading(const Vec3& field6_uT, double dt_s);
   void update_bias(const Mat3& r_world6_body);

@@ -17,22 +17,29 @@ class GyroFilter final : public OrientationFilter {
     q_world_body_ = q_world_body.normalized();
     q_at_gyro_ = q_world_body_;
     gyro_elapsed_s_ = 0.0;
+    has_last_rate_ = false;
+    line_.reset();
     integrator_.reset();
   }
-  /// A held row (no new reading) is predicted from the last new reading with its rate; the next
-  /// new reading is integrated over the whole time since the last one.
+  /// A held row (no new reading) is predicted from the last new reading with its rate (interval
+  /// means, the exponential integrator: along the line through the last two, HeldRateLine); the
+  /// next new reading is integrated over the whole time since the last one; rows lost are bridged
+  /// from the readings at both ends (bridge_lost_rows).
   void update(const FilterStep& step) override {
+    const bool interval_means = integrator_.kind() == IntegratorKind::exponential;
     gyro_elapsed_s_ += step.dt_s;
     if (step.gyro_held) {
-      q_world_body_ = (q_at_gyro_ * exp_rotation_vector(step.omega_body_rad_s * gyro_elapsed_s_)).normalized();
+      const Vec3 rate = interval_means ? line_.rate(step.omega_body_rad_s, gyro_elapsed_s_) : step.omega_body_rad_s;
+      q_world_body_ = (q_at_gyro_ * exp_rotation_vector(rate * gyro_elapsed_s_)).normalized();
       return;
     }
-    if (gyro_elapsed_s_ > 0.0 && step.long_step && has_last_rate_)  // rows lost: the mean of both ends
-      q_at_gyro_ = (q_at_gyro_ * exp_rotation_vector((0.5 * gyro_elapsed_s_) * (last_rate_ + step.omega_body_rad_s))).normalized();
+    if (gyro_elapsed_s_ > 0.0 && step.long_step && has_last_rate_)
+      q_at_gyro_ = bridge_lost_rows(q_at_gyro_, last_rate_, line_, step.omega_body_rad_s, gyro_elapsed_s_, step.reading_dt_s);
     else if (gyro_elapsed_s_ > 0.0)
       q_at_gyro_ = integrator_.step(q_at_gyro_, step.omega_body_rad_s, gyro_elapsed_s_);
     else
       integrator_.set_previous_rate(step.omega_body_rad_s);
+    if (interval_means) line_.new_reading(step.omega_body_rad_s, has_last_rate_ ? &last_rate_ : nullptr, gyro_elapsed_s_, step.long_step);
     gyro_elapsed_s_ = 0.0;
     last_rate_ = step.omega_body_rad_s;
     has_last_rate_ = true;
@@ -41,6 +48,7 @@ class GyroFilter final : public OrientationFilter {
   const Quat& q_world_body() const override { return q_world_body_; }
   void restart_after_gap() override {
     integrator_.reset();
+    line_.reset();  // no line across the gap
     q_at_gyro_ = q_world_body_;
     gyro_elapsed_s_ = 0.0;
   }
@@ -52,6 +60,7 @@ class GyroFilter final : public OrientationFilter {
   double gyro_elapsed_s_ = 0.0;           // since the last new reading
   Vec3 last_rate_ = Vec3::Zero();         // the last new reading
   bool has_last_rate_ = false;
+  HeldRateLine line_;                     // interval means: held rows' rate and the bridge over lost rows
 };
 
 }  // namespace imud::fusion

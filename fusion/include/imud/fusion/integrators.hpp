@@ -88,6 +88,19 @@ struct HeldRateLine {
   }
 };
 
+/// q turned by the rotation over a long step of dt_s (rows lost: more than a few of the stream's
+/// intervals, less than a gap), from the interval-mean reading before it, omega_before (with its
+/// line, `before`: the slope from the reading before that) to the one after it, omega_after, the
+/// mean over its own interval reading_dt_s at the step's end. With a slope the rate is the
+/// parabola that leaves the reading before with that slope and meets the reading after, both at
+/// their intervals' middles, integrated in pieces of at most reading_dt_s (the axis turns over
+/// the step). Without one, the mean of the two readings over the whole step. On the simulated
+/// swinging wobble (up to 6 rad/s) with 0.10–0.19 s of rows lost every 5 s: 9D 2.48° → 0.58°,
+/// 6D 2.16° → 0.39° (the mean's error over 0.15 s is ω'' T³ / 12, degrees at the wobble's
+/// 1 Hz; the parabola's is a power of T smaller). The result is unit.
+Quat bridge_lost_rows(const Quat& q, const Vec3& omega_before_rad_s, const HeldRateLine& before,
+                      const Vec3& omega_after_rad_s, double dt_s, double reading_dt_s);
+
 /// A chosen method with the one piece of history the coning method needs (the previous rate).
 class Integrator {
  public:

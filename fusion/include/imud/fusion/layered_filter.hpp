@@ -294,7 +294,8 @@ class LayeredFilter final : public OrientationFilter {
   /// from the last reading, and the next new reading is integrated over the whole time since it.
   /// After lost rows (long_step) the new reading is integrated over the step with the mean of it and
   /// the last reading.
-  void propagate(const Vec3& omega_body_rad_s, double dt_s, bool held, bool long_step);
+  /// reading_dt_s: on a long step, the interval the reading after it stands for.
+  void propagate(const Vec3& omega_body_rad_s, double dt_s, bool held, bool long_step, double reading_dt_s);
   /// After a gyro clip: what the bridge missed is an orientation error the gyro cannot see, so for
   /// accel_tau_s seconds the tilt low-pass runs with kCatchUpTauFraction of its time constant and
   /// the heading correction with heading_catch_up_tau_s().
