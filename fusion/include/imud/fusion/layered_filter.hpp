@@ -290,11 +290,10 @@ class LayeredFilter final : public OrientationFilter {
   };
 
   void update_coefficients(double dt_s);
-  /// The inertial layer over one row of dt_s; a held gyro row predicts with the last reading's rate
-  /// from the last reading, and the next new reading is integrated over the whole time since it.
-  /// After lost rows (long_step) the new reading is integrated over the step with the mean of it and
-  /// the last reading.
-  /// reading_dt_s: on a long step, the interval the reading after it stands for.
+  /// The inertial layer over one row of dt_s; a held gyro row predicts from the last reading along
+  /// the rate's line (HeldRateLine), and the next new reading is integrated over the whole time
+  /// since it. After lost rows (long_step) the step is bridged from the readings at its two ends
+  /// (bridge_lost_rows); reading_dt_s is then the interval the reading after it stands for.
   void propagate(const Vec3& omega_body_rad_s, double dt_s, bool held, bool long_step, double reading_dt_s);
   /// After a gyro clip: what the bridge missed is an orientation error the gyro cannot see, so for
   /// accel_tau_s seconds the tilt low-pass runs with kCatchUpTauFraction of its time constant and
