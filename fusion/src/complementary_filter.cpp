@@ -39,6 +39,7 @@ void ComplementaryFilter::restart_after_gap() {
   state_.q_at_gyro = state_.q_world_body;
   state_.gyro_elapsed_s = 0.0;
   state_.held_rate.reset();  // no line across the gap
+  state_.lost_rows.open = false;
   integrator_.reset();
 }
 
@@ -236,11 +237,14 @@ void ComplementaryFilter::update(const FilterStep& step) {
       if (step.long_step && s.has_last_gyro) {
         // Rows lost: the gyro's rate bridged from the readings at the step's two ends
         // (bridge_lost_rows), then this row's corrections.
-        s.q_at_gyro = bridge_lost_rows(s.q_at_gyro, s.last_gyro_rad_s, s.held_rate, gyro_rad_s, gyro_dt_s, step.reading_dt_s);
+        s.q_at_gyro = bridge_lost_rows(s.q_at_gyro, s.last_gyro_rad_s, s.held_rate, gyro_rad_s, gyro_dt_s,
+                                       step.reading_dt_s, &s.lost_rows);
         s.q_at_gyro = (s.q_at_gyro * exp_rotation_vector(correction * step.dt_s)).normalized();
         integrator_.set_previous_rate(omega);
       } else {
         s.q_at_gyro = integrator_.step(s.q_at_gyro, omega, gyro_dt_s);
+        if (s.lost_rows.open)
+          s.q_at_gyro = close_lost_rows_bridge(s.lost_rows, s.q_at_gyro, omega * gyro_dt_s, gyro_rad_s, gyro_dt_s);
       }
       s.time_since_start_s += step.dt_s;
     } else {

@@ -75,7 +75,8 @@ Quat integrate_exponential(const Quat& q, const Vec3& w, double dt_s) {
 }
 
 Quat bridge_lost_rows(const Quat& q, const Vec3& omega_before_rad_s, const HeldRateLine& before,
-                      const Vec3& omega_after_rad_s, double dt_s, double reading_dt_s) {
+                      const Vec3& omega_after_rad_s, double dt_s, double reading_dt_s, LostRowsBridge* laid) {
+  if (laid) laid->open = false;
   if (!(dt_s > 0.0)) return q;
   if (!before.has_slope || !(reading_dt_s > 0.0) || !(reading_dt_s < dt_s))
     return (q * exp_rotation_vector((0.5 * dt_s) * (omega_before_rad_s + omega_after_rad_s))).normalized();
@@ -87,15 +88,44 @@ Quat bridge_lost_rows(const Quat& q, const Vec3& omega_before_rad_s, const HeldR
   const Vec3 c = (omega_after_rad_s - omega_before_rad_s - end * slope) / (end * end);
   const int pieces = static_cast<int>(std::ceil(dt_s / reading_dt_s - 1e-9));
   Quat out = q;
+  Vec3 sum = Vec3::Zero();
   double t0 = a;
   for (int i = 1; i <= pieces; ++i) {
     const double t1 = a + dt_s * i / pieces;
     const Vec3 rotation = (t1 - t0) * omega_before_rad_s + (0.5 * (t1 * t1 - t0 * t0)) * slope +
                           ((t1 * t1 * t1 - t0 * t0 * t0) / 3.0) * c;
     out = out * exp_rotation_vector(rotation);
+    sum += rotation;
     t0 = t1;
   }
+  if (laid) {
+    *laid = LostRowsBridge{true, omega_before_rad_s, slope, omega_after_rad_s, sum, a, dt_s, end, reading_dt_s};
+  }
   return out.normalized();
+}
+
+Quat close_lost_rows_bridge(LostRowsBridge& bridge, const Quat& q, const Vec3& step_rotation_rad,
+                            const Vec3& omega_next_rad_s, double next_dt_s) {
+  if (!bridge.open) return q;
+  bridge.open = false;
+  if (!(next_dt_s > 0.0)) return q;
+  // The slope at the reading after: from it to this one, middle to middle.
+  const Vec3 slope_after = (omega_next_rad_s - bridge.omega_after_rad_s) / (0.5 * (bridge.after_dt_s + next_dt_s));
+  // The Hermite cubic on u = τ / end ∈ [0, 1] and its basis' integrals: ∫h00 = u − u³ + u⁴/2,
+  // ∫h10 = u²/2 − 2u³/3 + u⁴/4, ∫h01 = u³ − u⁴/2, ∫h11 = −u³/3 + u⁴/4 (the step runs half an
+  // interval past the reading after's middle, to u slightly above 1).
+  const double l = bridge.end_s;
+  const auto integrals = [](double u) {
+    const double u2 = u * u, u3 = u2 * u, u4 = u3 * u;
+    return Eigen::Vector4d(u - u3 + 0.5 * u4, 0.5 * u2 - 2.0 / 3.0 * u3 + 0.25 * u4, u3 - 0.5 * u4, -u3 / 3.0 + 0.25 * u4);
+  };
+  const Eigen::Vector4d w = l * (integrals((bridge.start_s + bridge.dt_s) / l) - integrals(bridge.start_s / l));
+  const Vec3 hermite_rad = w(0) * bridge.omega_before_rad_s + (w(1) * l) * bridge.slope_before_rad_s2 +
+                           w(2) * bridge.omega_after_rad_s + (w(3) * l) * slope_after;
+  // The difference belongs where the bridge ended, before this reading's step: moved through it.
+  const Vec3 difference_rad = hermite_rad - bridge.laid_rad;
+  const Quat step = exp_rotation_vector(step_rotation_rad);
+  return (q * exp_rotation_vector(step.conjugate() * difference_rad)).normalized();
 }
 
 namespace {

@@ -55,6 +55,7 @@ void LayeredFilter::initialize(const Quat& q_world_body) {
   integrator_.reset();
   has_previous_omega_ = false;
   held_rate_.reset();
+  lost_rows_ = LostRowsBridge{};
   q_inertial_at_gyro_ = q_inertial_body_;
   gyro_elapsed_s_ = 0.0;
   accel_elapsed_s_ = 0.0;
@@ -68,6 +69,7 @@ void LayeredFilter::restart_after_gap() {
   integrator_.reset();
   has_previous_omega_ = false;
   held_rate_.reset();
+  lost_rows_ = LostRowsBridge{};
   q_inertial_at_gyro_ = q_inertial_body_;
   gyro_elapsed_s_ = 0.0;
 }
@@ -106,13 +108,18 @@ void LayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, boo
   if (dt_s > 0.0 && long_step && has_previous_omega_) {
     // Rows lost: this reading is the mean over its own interval only, not over the step; the rate
     // in between is bridged from the readings at the step's two ends (bridge_lost_rows).
-    q_inertial_body_ = bridge_lost_rows(q_inertial_body_, previous_omega_rad_s_, held_rate_, omega, dt_s, reading_dt_s);
+    // The bridge stays open until the next reading gives the slope at its end (LostRowsBridge).
+    q_inertial_body_ =
+        bridge_lost_rows(q_inertial_body_, previous_omega_rad_s_, held_rate_, omega, dt_s, reading_dt_s, &lost_rows_);
   } else if (dt_s > 0.0) {
     Vec3 rotvec_rad = omega * dt_s;
     // Coning: the previous interval's rotation about another axis does not commute with this one.
     if (has_previous_omega_) rotvec_rad += (dt_s * dt_s / 12.0) * previous_omega_rad_s_.cross(omega);
     // Both factors are unit; the product is renormalized once per bias window (update()).
     q_inertial_body_ = q_inertial_body_ * exp_rotation_vector_fast(rotvec_rad);
+    if (lost_rows_.open) q_inertial_body_ = close_lost_rows_bridge(lost_rows_, q_inertial_body_, rotvec_rad, omega, dt_s);
+  } else {
+    lost_rows_.open = false;
   }
   q_inertial_at_gyro_ = q_inertial_body_;
   held_rate_.new_reading(omega, has_previous_omega_ ? &previous_omega_rad_s_ : nullptr, dt_s, long_step);
@@ -132,6 +139,7 @@ LayeredState LayeredFilter::state() const {
   s.previous_omega_rad_s = previous_omega_rad_s_;
   s.has_previous_omega = has_previous_omega_;
   s.held_rate = held_rate_;
+  s.lost_rows = lost_rows_;
   s.integrator_previous_rate_rad_s = integrator_.previous_rate();
   s.clip = clip_bridge_.state();
   s.clipped = clipped_;
@@ -173,6 +181,7 @@ void LayeredFilter::set_state(const LayeredState& s) {
   previous_omega_rad_s_ = s.previous_omega_rad_s;
   has_previous_omega_ = s.has_previous_omega;
   held_rate_ = s.held_rate;
+  lost_rows_ = s.lost_rows;
   integrator_.set_previous_rate(s.integrator_previous_rate_rad_s);
   clip_bridge_.set_state(s.clip);
   clipped_ = s.clipped;

@@ -104,6 +104,19 @@ void fields(V& v, fusion::HeldRateLine& s) {
 }
 
 template <class V>
+void fields(V& v, fusion::LostRowsBridge& s) {
+  v("open", s.open);
+  v("omega_before_rad_s", s.omega_before_rad_s);
+  v("slope_before_rad_s2", s.slope_before_rad_s2);
+  v("omega_after_rad_s", s.omega_after_rad_s);
+  v("laid_rad", s.laid_rad);
+  v("start_s", s.start_s);
+  v("dt_s", s.dt_s);
+  v("end_s", s.end_s);
+  v("after_dt_s", s.after_dt_s);
+}
+
+template <class V>
 void fields(V& v, fusion::TiltStartUp& s) {
   v("elapsed_s", s.elapsed_s);
   v("angle_sum_rad2", s.angle_sum_rad2);
@@ -135,6 +148,7 @@ void fields(V& v, fusion::LayeredState& s) {
   v("previous_omega_rad_s", s.previous_omega_rad_s);
   v("has_previous_omega", s.has_previous_omega);
   v("held_rate", s.held_rate);
+  v("lost_rows", s.lost_rows);
   v("integrator_previous_rate_rad_s", s.integrator_previous_rate_rad_s);
   v("clip", s.clip);
   v("clipped", s.clipped);
@@ -171,6 +185,7 @@ void fields(V& v, fusion::ComplementaryState& s) {
   v("last_gyro_rad_s", s.last_gyro_rad_s);
   v("has_last_gyro", s.has_last_gyro);
   v("held_rate", s.held_rate);
+  v("lost_rows", s.lost_rows);
   v("clip", s.clip);
   v("integral_rad_s", s.integral_rad_s);
   v("accel_world_lp_m_s2", s.accel_world_lp_m_s2);

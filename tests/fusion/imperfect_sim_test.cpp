@@ -230,19 +230,20 @@ TEST(ImperfectSimulation, LayeredErrorStaysWithinTwentyPercentOfTheCleanTrial) {
     if (trial.rows_lost) {
       // Each burst of lost rows is a long step (input_guard.hpp): its rotation is bridged from the
       // readings at its ends (bridge_lost_rows: the parabola leaving the reading before with the
-      // slope of the two before it and meeting the reading after), and the readings after it stand
-      // for one interval: 0.58° and 0.39° (complementary 0.86°, 0.51°); with the mean of the two
-      // end readings over the step 2.48° and 2.16° (2.56°, 2.45°). On the same wobble with other
-      // burst lengths (0.10–0.19 s every 5 s): as gaps (not integrated, the rule before) 40.8° and
-      // 11.6° (complementary 27.7°, 5.3°); integrated with the rate at their end and the readings
-      // standing for the whole step, 11.3° and 5.7°; with the mean of the end readings, 2.36° and
-      // 1.85°.
+      // slope of the two before it and meeting the reading after; replaced by the Hermite cubic
+      // once the next reading gives the slope at the end), and the readings after it stand for
+      // one interval: 0.47° and 0.23° (complementary 0.68°, 0.36°); with the parabola alone 0.58°
+      // and 0.39° (0.86°, 0.51°); with the mean of the two end readings over the step 2.48° and
+      // 2.16° (2.56°, 2.45°). On the same wobble with other burst lengths (0.10–0.19 s every 5 s):
+      // as gaps (not integrated, the rule before) 40.8° and 11.6° (complementary 27.7°, 5.3°);
+      // integrated with the rate at their end and the readings standing for the whole step, 11.3°
+      // and 5.7°; with the mean of the end readings, 2.36° and 1.85°.
       EXPECT_EQ(c.gaps, 0u);
       EXPECT_GE(c.long_steps, 20u);
-      EXPECT_LE(l9, 0.8);
-      EXPECT_LE(l6, 0.6);
-      EXPECT_LE(c9, 1.2);
-      EXPECT_LE(c6, 0.75);
+      EXPECT_LE(l9, 0.6);
+      EXPECT_LE(l6, 0.35);
+      EXPECT_LE(c9, 0.9);
+      EXPECT_LE(c6, 0.5);
       continue;
     }
     if (c.gyro_held > 0) {

@@ -206,5 +206,37 @@ TEST(BridgeLostRows, AParabolaAboutOneAxisIsIntegratedExactly) {
   EXPECT_GT(angle_deg(mean, q0 * exp_rotation_vector(expected_rad * axis)), 1e-3);
 }
 
+TEST(BridgeLostRows, TheNextReadingsSlopeMakesACubicExact) {
+  // A cubic rate about a fixed axis, ω(τ) = 0.5 + 3 τ − 20 τ² + 40 τ³ (τ from the middle of the
+  // reading before the step; that reading's interval 10 ms, the step 150 ms, the reading after's
+  // interval 10 ms, its middle at τ = 150 ms). The parabola cannot follow it; once the next reading
+  // gives the slope at the step's end, the Hermite cubic through both ends' rates and slopes is the
+  // rate itself, and the rotation is its integral exactly.
+  const Vec3 axis = Vec3(0.3, 1.0, -0.4).normalized();
+  const auto rate = [](double tau) { return 0.5 + 3.0 * tau - 20.0 * tau * tau + 40.0 * tau * tau * tau; };
+  const auto slope = [](double tau) { return 3.0 - 40.0 * tau + 120.0 * tau * tau; };
+  const auto integral = [](double tau) {
+    return 0.5 * tau + 1.5 * tau * tau - 20.0 / 3.0 * tau * tau * tau + 10.0 * tau * tau * tau * tau;
+  };
+  HeldRateLine before;
+  before.has_slope = true;
+  before.last_reading_dt_s = 0.01;
+  before.slope_rad_s2 = slope(0.0) * axis;
+  const Quat q0 = exp_rotation_vector(Vec3(-0.1, 0.4, 0.2));
+  LostRowsBridge bridge;
+  const Quat laid = bridge_lost_rows(q0, rate(0.0) * axis, before, rate(0.15) * axis, 0.15, 0.01, &bridge);
+  ASSERT_TRUE(bridge.open);
+  const double exact_rad = integral(0.155) - integral(0.005);
+  EXPECT_GT(angle_deg(laid, q0 * exp_rotation_vector(exact_rad * axis)), 1e-4);  // the parabola is off
+  // The next reading, 10 ms on: its rate makes the slope between the two readings' middles the
+  // rate's slope at τ = 150 ms; its own step turns by 0.02 rad about the same axis.
+  const Vec3 next_rad_s = (rate(0.15) + slope(0.15) * 0.01) * axis;
+  const Vec3 step_rad = 0.02 * axis;
+  const Quat after_step = laid * exp_rotation_vector(step_rad);
+  const Quat closed = close_lost_rows_bridge(bridge, after_step, step_rad, next_rad_s, 0.01);
+  EXPECT_FALSE(bridge.open);
+  EXPECT_LT(angle_deg(closed, q0 * exp_rotation_vector((exact_rad + 0.02) * axis)), 1e-9);
+}
+
 }  // namespace
 }  // namespace imud::fusion

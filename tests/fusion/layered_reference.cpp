@@ -36,6 +36,7 @@ void ReferenceLayeredFilter::initialize(const Quat& q_world_body) {
   gyro_elapsed_s_ = 0.0;
   has_previous_omega_ = false;
   rate_before_rad_s_.reset();
+  lost_rows_ = LostRowsBridge{};
   last_reading_dt_s_ = 0.0;
   clip_bridge_.reset();
   clipped_ = false;
@@ -64,6 +65,7 @@ void ReferenceLayeredFilter::initialize(const Quat& q_world_body) {
 void ReferenceLayeredFilter::restart_after_gap() {
   has_previous_omega_ = false;
   rate_before_rad_s_.reset();
+  lost_rows_ = LostRowsBridge{};
   last_reading_dt_s_ = 0.0;
   q_inertial_at_gyro_ = q_inertial_body_;
   gyro_elapsed_s_ = 0.0;
@@ -99,12 +101,17 @@ void ReferenceLayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool 
       before.last_reading_dt_s = last_reading_dt_s_;
       before.slope_rad_s2 = (previous_omega_rad_s_ - *rate_before_rad_s_) / (0.5 * (last_reading_dt_s_ + before_reading_dt_s_));
     }
-    q_inertial_body_ = bridge_lost_rows(q_inertial_body_, previous_omega_rad_s_, before, omega, dt_s, reading_dt_s).normalized();
+    q_inertial_body_ =
+        bridge_lost_rows(q_inertial_body_, previous_omega_rad_s_, before, omega, dt_s, reading_dt_s, &lost_rows_).normalized();
   } else if (dt_s > 0.0) {
     Vec3 rotvec_rad = omega * dt_s;
     if (has_previous_omega_) rotvec_rad += (dt_s * dt_s / 12.0) * previous_omega_rad_s_.cross(omega);
     // Obvious form: normalized after every product (the fast filter once per bias window).
     q_inertial_body_ = (q_inertial_body_ * exp_exact(rotvec_rad)).normalized();
+    // The shared closing of a lost-rows bridge (the Hermite in place of the parabola).
+    q_inertial_body_ = close_lost_rows_bridge(lost_rows_, q_inertial_body_, rotvec_rad, omega, dt_s);
+  } else {
+    lost_rows_.open = false;
   }
   q_inertial_at_gyro_ = q_inertial_body_;
   // For held rows: this reading and the one before, with their intervals, when adjacent.

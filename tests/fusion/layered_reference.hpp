@@ -65,6 +65,7 @@ class ReferenceLayeredFilter final : public OrientationFilter {
   bool has_previous_omega_ = false;
   // Held rows: the reading before the last (when adjacent to it), and the two readings' intervals.
   std::optional<Vec3> rate_before_rad_s_;
+  LostRowsBridge lost_rows_;  // open until the reading after a long step's next
   double last_reading_dt_s_ = 0.0;
   double before_reading_dt_s_ = 0.0;
   ClipBridge clip_bridge_;

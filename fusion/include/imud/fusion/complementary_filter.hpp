@@ -80,6 +80,7 @@ struct ComplementaryState {
   Vec3 last_gyro_rad_s = Vec3::Zero();   // that reading (bias-corrected), for a long step
   bool has_last_gyro = false;
   HeldRateLine held_rate;                // exponential integrator (interval means): held rows' predicted rate
+  LostRowsBridge lost_rows;              // the last long step's bridge, until the next reading
   ClipBridgeState clip;                  // the clip bridge's
   Vec3 integral_rad_s = Vec3::Zero();    // b_I, added to the rate
   Vec3 accel_world_lp_m_s2 = Vec3::Zero();  // low-passed accelerometer in the world frame

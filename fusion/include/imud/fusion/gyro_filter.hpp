@@ -19,6 +19,7 @@ class GyroFilter final : public OrientationFilter {
     gyro_elapsed_s_ = 0.0;
     has_last_rate_ = false;
     line_.reset();
+    lost_rows_ = LostRowsBridge{};
     integrator_.reset();
   }
   /// A held row (no new reading) is predicted from the last new reading with its rate (interval
@@ -33,12 +34,17 @@ class GyroFilter final : public OrientationFilter {
       q_world_body_ = (q_at_gyro_ * exp_rotation_vector(rate * gyro_elapsed_s_)).normalized();
       return;
     }
-    if (gyro_elapsed_s_ > 0.0 && step.long_step && has_last_rate_)
-      q_at_gyro_ = bridge_lost_rows(q_at_gyro_, last_rate_, line_, step.omega_body_rad_s, gyro_elapsed_s_, step.reading_dt_s);
-    else if (gyro_elapsed_s_ > 0.0)
+    if (gyro_elapsed_s_ > 0.0 && step.long_step && has_last_rate_) {
+      q_at_gyro_ = bridge_lost_rows(q_at_gyro_, last_rate_, line_, step.omega_body_rad_s, gyro_elapsed_s_,
+                                    step.reading_dt_s, &lost_rows_);
+    } else if (gyro_elapsed_s_ > 0.0) {
       q_at_gyro_ = integrator_.step(q_at_gyro_, step.omega_body_rad_s, gyro_elapsed_s_);
-    else
+      q_at_gyro_ = close_lost_rows_bridge(lost_rows_, q_at_gyro_, step.omega_body_rad_s * gyro_elapsed_s_,
+                                          step.omega_body_rad_s, gyro_elapsed_s_);
+    } else {
       integrator_.set_previous_rate(step.omega_body_rad_s);
+      lost_rows_.open = false;
+    }
     if (interval_means) line_.new_reading(step.omega_body_rad_s, has_last_rate_ ? &last_rate_ : nullptr, gyro_elapsed_s_, step.long_step);
     gyro_elapsed_s_ = 0.0;
     last_rate_ = step.omega_body_rad_s;
@@ -49,6 +55,7 @@ class GyroFilter final : public OrientationFilter {
   void restart_after_gap() override {
     integrator_.reset();
     line_.reset();  // no line across the gap
+    lost_rows_.open = false;
     q_at_gyro_ = q_world_body_;
     gyro_elapsed_s_ = 0.0;
   }
@@ -61,6 +68,7 @@ class GyroFilter final : public OrientationFilter {
   Vec3 last_rate_ = Vec3::Zero();         // the last new reading
   bool has_last_rate_ = false;
   HeldRateLine line_;                     // interval means: held rows' rate and the bridge over lost rows
+  LostRowsBridge lost_rows_;              // the last long step's bridge, until the next reading
 };
 
 }  // namespace imud::fusion

@@ -97,9 +97,33 @@ struct HeldRateLine {
 /// the step). Without one, the mean of the two readings over the whole step. On the simulated
 /// swinging wobble (up to 6 rad/s) with 0.10–0.19 s of rows lost every 5 s: 9D 2.48° → 0.58°,
 /// 6D 2.16° → 0.39° (the mean's error over 0.15 s is ω'' T³ / 12, degrees at the wobble's
-/// 1 Hz; the parabola's is a power of T smaller). The result is unit.
+/// 1 Hz; the parabola's is a power of T smaller). The result is unit. With `laid`, the parabola
+/// is kept there (open) for close_lost_rows_bridge at the next reading.
+/// A bridge over lost rows that bridge_lost_rows laid with the parabola, kept open until the next
+/// new reading gives the rate's slope at the step's end too. Then the cubic through the rates and
+/// slopes at both ends (Hermite) replaces the parabola (close_lost_rows_bridge): rows lost on the
+/// simulated swinging wobble, 9D 0.58° → 0.47°, 6D 0.39° → 0.23°.
+struct LostRowsBridge {
+  bool open = false;
+  Vec3 omega_before_rad_s = Vec3::Zero();   // the reading before the step, at τ = 0
+  Vec3 slope_before_rad_s2 = Vec3::Zero();  // the rate's slope there
+  Vec3 omega_after_rad_s = Vec3::Zero();    // the reading after, at τ = end_s
+  Vec3 laid_rad = Vec3::Zero();             // the parabola's rotation over the step (sum of its pieces)
+  double start_s = 0.0;                     // τ of the step's start (half the reading before's interval)
+  double dt_s = 0.0;                        // the step
+  double end_s = 0.0;                       // τ of the reading after's middle
+  double after_dt_s = 0.0;                  // the reading after's interval
+};
+
 Quat bridge_lost_rows(const Quat& q, const Vec3& omega_before_rad_s, const HeldRateLine& before,
-                      const Vec3& omega_after_rad_s, double dt_s, double reading_dt_s);
+                      const Vec3& omega_after_rad_s, double dt_s, double reading_dt_s, LostRowsBridge* laid = nullptr);
+
+/// The next new reading after an open bridge (omega_next over next_dt_s, not itself a long step):
+/// q, the orientation after that reading's own step (step_rotation_rad, the rotation vector it
+/// turned by), with the Hermite's difference from the parabola added where the bridge ended. The
+/// bridge is closed.
+Quat close_lost_rows_bridge(LostRowsBridge& bridge, const Quat& q, const Vec3& step_rotation_rad,
+                            const Vec3& omega_next_rad_s, double next_dt_s);
 
 /// A chosen method with the one piece of history the coning method needs (the previous rate).
 class Integrator {

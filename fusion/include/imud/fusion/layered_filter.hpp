@@ -199,6 +199,7 @@ struct LayeredState {
   Vec3 previous_omega_rad_s = Vec3::Zero();    // interval-mean readings: the last interval's rate
   bool has_previous_omega = false;
   HeldRateLine held_rate;                      // interval-mean readings: held rows' predicted rate
+  LostRowsBridge lost_rows;                    // the last long step's bridge, until the next reading
   std::optional<Vec3> integrator_previous_rate_rad_s;  // instantaneous readings: the coning start
   ClipBridgeState clip;
   bool clipped = false;          // the gyro is at its rail (or its clip is still to close)
@@ -324,6 +325,7 @@ class LayeredFilter final : public OrientationFilter {
   Vec3 previous_omega_rad_s_ = Vec3::Zero();
   bool has_previous_omega_ = false;
   HeldRateLine held_rate_;
+  LostRowsBridge lost_rows_;
   Integrator integrator_;
   ClipBridge clip_bridge_;
   bool clipped_ = false;
