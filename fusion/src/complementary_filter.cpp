@@ -223,8 +223,9 @@ void ComplementaryFilter::update(const FilterStep& step) {
     }
     // Interval means (the exponential integrator): along the rate's line through the last two
     // readings (HeldRateLine); instantaneous readings: the last one.
-    const Vec3 rate_rad_s = interval_means ? s.held_rate.rate(gyro_rad_s, s.gyro_elapsed_s) : gyro_rad_s;
-    s.q_world_body = (s.q_at_gyro * exp_rotation_vector(rate_rad_s * s.gyro_elapsed_s)).normalized();
+    const Vec3 rotation_rad =
+        interval_means ? s.held_rate.rotation_rad(gyro_rad_s, s.gyro_elapsed_s) : Vec3(gyro_rad_s * s.gyro_elapsed_s);
+    s.q_world_body = (s.q_at_gyro * exp_rotation_vector(rotation_rad)).normalized();
   } else {
     const double gyro_dt_s = s.gyro_elapsed_s;
     s.gyro_elapsed_s = 0.0;

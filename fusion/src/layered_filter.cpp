@@ -93,7 +93,7 @@ void LayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool held, boo
     // Between readings the state stays at the last one; the published orientation is predicted
     // from it along the rate's line through the last two readings (HeldRateLine, integrators.hpp).
     if (gyro_elapsed_s_ > 0.0)
-      q_inertial_body_ = q_inertial_at_gyro_ * exp_rotation_vector_fast(held_rate_.rate(omega, gyro_elapsed_s_) * gyro_elapsed_s_);
+      q_inertial_body_ = q_inertial_at_gyro_ * exp_rotation_vector_fast(held_rate_.rotation_rad(omega, gyro_elapsed_s_));
     return;
   }
   const double dt_s = gyro_elapsed_s_;

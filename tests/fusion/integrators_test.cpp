@@ -179,7 +179,10 @@ TEST(HeldRateLine, IsTheLineThroughTheReadingsMiddles) {
   const Vec3 first = rate(0.01);
   line.new_reading(rate(0.035), &first, 0.03, false);  // [20, 50 ms]
   ASSERT_TRUE(line.has_slope);
-  EXPECT_NEAR((line.rate(rate(0.035), 0.01) - rate(0.055)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((line.rotation_rad(rate(0.035), 0.01) - 0.01 * rate(0.055)).norm(), 0.0, 1e-12);
+  // It reaches one interval (30 ms) ahead: over a hold of 100 ms, the line for 30 ms (the rate at
+  // its middle, 65 ms), then the last reading's rate.
+  EXPECT_NEAR((line.rotation_rad(rate(0.035), 0.1) - (0.03 * rate(0.065) + 0.07 * rate(0.035))).norm(), 0.0, 1e-12);
   line.new_reading(rate(0.2), &first, 0.03, true);  // a long step starts no line
   EXPECT_FALSE(line.has_slope);
 }

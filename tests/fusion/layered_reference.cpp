@@ -2,6 +2,7 @@
 
 #include "imud/fusion/estimate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -77,16 +78,19 @@ void ReferenceLayeredFilter::propagate(const Vec3& omega, double row_dt_s, bool 
     // A held row: the rate on the line through the last two interval means (at their intervals'
     // middles), at the middle of the time since the last reading, as in the fast filter.
     if (gyro_elapsed_s_ > 0.0) {
+      // The line reaches one of the last reading's intervals ahead; beyond it, the reading's own rate.
+      const double along_line_s = rate_before_rad_s_ ? std::min(gyro_elapsed_s_, last_reading_dt_s_) : 0.0;
       Vec3 rate_rad_s = omega;
       if (rate_before_rad_s_) {
         // Times from the last reading: its interval's middle, the one before's, the prediction's.
         const double t_last_s = -0.5 * last_reading_dt_s_;
         const double t_before_s = -last_reading_dt_s_ - 0.5 * before_reading_dt_s_;
-        const double t_s = 0.5 * gyro_elapsed_s_;
+        const double t_s = 0.5 * along_line_s;
         // The two readings as they were taken (each with the bias of its time, as the fast filter).
         rate_rad_s = omega + (previous_omega_rad_s_ - *rate_before_rad_s_) * ((t_s - t_last_s) / (t_last_s - t_before_s));
       }
-      q_inertial_body_ = (q_inertial_at_gyro_ * exp_exact(rate_rad_s * gyro_elapsed_s_)).normalized();
+      const Vec3 rotation_rad = rate_rad_s * along_line_s + omega * (gyro_elapsed_s_ - along_line_s);
+      q_inertial_body_ = (q_inertial_at_gyro_ * exp_exact(rotation_rad)).normalized();
     }
     return;
   }

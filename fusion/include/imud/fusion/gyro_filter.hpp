@@ -30,8 +30,9 @@ class GyroFilter final : public OrientationFilter {
     const bool interval_means = integrator_.kind() == IntegratorKind::exponential;
     gyro_elapsed_s_ += step.dt_s;
     if (step.gyro_held) {
-      const Vec3 rate = interval_means ? line_.rate(step.omega_body_rad_s, gyro_elapsed_s_) : step.omega_body_rad_s;
-      q_world_body_ = (q_at_gyro_ * exp_rotation_vector(rate * gyro_elapsed_s_)).normalized();
+      const Vec3 rotation = interval_means ? line_.rotation_rad(step.omega_body_rad_s, gyro_elapsed_s_)
+                                           : Vec3(step.omega_body_rad_s * gyro_elapsed_s_);
+      q_world_body_ = (q_at_gyro_ * exp_rotation_vector(rotation)).normalized();
       return;
     }
     if (gyro_elapsed_s_ > 0.0 && step.long_step && has_last_rate_) {

@@ -14,6 +14,7 @@
 
 #include "imud/fusion/rotation.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -80,11 +81,16 @@ struct HeldRateLine {
     if (has_slope) slope_rad_s2 = (omega_rad_s - *previous_rad_s) / (0.5 * (dt_s + last_reading_dt_s));
     last_reading_dt_s = long_step ? 0.0 : dt_s;
   }
-  /// The rate for the elapsed_s since the last reading, whose rate (as the filter now corrects it)
-  /// is omega_rad_s.
-  Vec3 rate(const Vec3& omega_rad_s, double elapsed_s) const {
-    if (!has_slope) return omega_rad_s;
-    return omega_rad_s + (0.5 * (last_reading_dt_s + elapsed_s)) * slope_rad_s2;
+  /// The rotation vector [rad] over the elapsed_s since the last reading, whose rate (as the filter
+  /// now corrects it) is omega_rad_s. The line reaches one of the last reading's intervals ahead,
+  /// no further: a slower sensor's next reading is due by then, and beyond it the reading's own
+  /// rate is held. Readings that repeat for longer (a gyro reading exactly zero at rest, a stuck
+  /// one) are no slope to follow: extrapolated over a 0.25 s hold, the slope of a motion's last two
+  /// readings turned the orientation of a body at rest.
+  Vec3 rotation_rad(const Vec3& omega_rad_s, double elapsed_s) const {
+    if (!has_slope) return elapsed_s * omega_rad_s;
+    const double along_line_s = std::min(elapsed_s, last_reading_dt_s);
+    return elapsed_s * omega_rad_s + (along_line_s * 0.5 * (last_reading_dt_s + along_line_s)) * slope_rad_s2;
   }
 };
 
